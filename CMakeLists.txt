@@ -1,0 +1,64 @@
+# Copyright (c) 2026 The NLPSS package authors.
+# SPDX-License-Identifier: GPL-3.0-or-later
+cmake_minimum_required(VERSION 3.16)
+project(Non_local_point_set_surface_3 VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+include(CTest)  # before CGAL, as CGAL's own packages do
+find_package(CGAL 5.5 REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+include(CGAL_Eigen3_support)
+find_package(TBB QUIET)
+include(CGAL_TBB_support)
+find_package(nanoflann REQUIRED)
+
+# The package: a header-only INTERFACE target.
+add_library(Non_local_point_set_surface_3 INTERFACE)
+add_library(CGAL::Non_local_point_set_surface_3 ALIAS Non_local_point_set_surface_3)
+target_include_directories(Non_local_point_set_surface_3 INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_compile_features(Non_local_point_set_surface_3 INTERFACE cxx_std_17)
+target_link_libraries(Non_local_point_set_surface_3 INTERFACE CGAL::CGAL CGAL::Eigen3_support nanoflann::nanoflann)
+if(TARGET CGAL::TBB_support)
+  target_link_libraries(Non_local_point_set_surface_3 INTERFACE CGAL::TBB_support)
+  message(STATUS "NLPSS: TBB found, parallel algorithms enabled")
+else()
+  message(STATUS "NLPSS: TBB not found, everything runs sequentially")
+endif()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS Non_local_point_set_surface_3 EXPORT NLPSSTargets)
+install(EXPORT NLPSSTargets NAMESPACE CGAL:: FILE CGAL_Non_local_point_set_surface_3Targets.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/CGAL_Non_local_point_set_surface_3)
+configure_package_config_file(cmake/CGAL_Non_local_point_set_surface_3Config.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/CGAL_Non_local_point_set_surface_3Config.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/CGAL_Non_local_point_set_surface_3)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/CGAL_Non_local_point_set_surface_3ConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/CGAL_Non_local_point_set_surface_3Config.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/CGAL_Non_local_point_set_surface_3ConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/CGAL_Non_local_point_set_surface_3)
+
+option(NLPSS_BUILD_EXAMPLES "Build the examples and the nlpss driver" ON)
+option(NLPSS_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+if(NLPSS_BUILD_EXAMPLES)
+  add_subdirectory(examples/Non_local_point_set_surface_3)
+endif()
+if(BUILD_TESTING)
+  add_subdirectory(test/Non_local_point_set_surface_3)
+endif()
+if(NLPSS_BUILD_BENCHMARKS)
+  add_subdirectory(benchmark/Non_local_point_set_surface_3)
+endif()

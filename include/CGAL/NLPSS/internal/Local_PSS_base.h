@@ -1,0 +1,260 @@
+// Copyright (c) 2026 The NLPSS package authors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef CGAL_NLPSS_INTERNAL_LOCAL_PSS_BASE_H
+#define CGAL_NLPSS_INTERNAL_LOCAL_PSS_BASE_H
+
+#include <CGAL/PSS_sample_set_3.h>
+#include <CGAL/NLPSS/Length.h>
+#include <CGAL/NLPSS/internal/Algebraic_sphere.h>
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+namespace CGAL {
+namespace NLPSS {
+
+/// \ingroup PkgNLPSSRef
+/// Bits of `PSS_evaluation::flags` and `PSS_projection::flags`: what the model had to do.
+enum PSS_flag : unsigned {
+  /// Fewer than `support_neighbors` samples were within the scale t: the support was grown
+  /// to 1.5 times the distance to the k-th nearest sample (continuous in x).
+  SUPPORT_GROWN = 1u,
+  /// The neighbourhood was degenerate for the model's primitive (e.g. a sphere fit on
+  /// coincident samples); a plane through the weighted centroid was used instead.
+  PLANE_FALLBACK = 2u,
+  /// The projection did not converge within the iteration limit; the last iterate is returned.
+  NOT_CONVERGED = 4u
+};
+
+/// \ingroup PkgNLPSSRef
+/// Value of the implicit function f(x) (signed distance to the primitive fitted at x,
+/// negative inside) and the unit primitive normal at x.
+struct PSS_evaluation
+{
+  double value = 0;
+  Vector3 normal = Vector3::UnitZ();
+  unsigned flags = 0;
+};
+
+/// \ingroup PkgNLPSSRef
+/// Result of the projection of a point onto a point set surface.
+struct PSS_projection
+{
+  Vector3 point = Vector3::Zero();
+  Vector3 normal = Vector3::UnitZ();
+  int iterations = 0;
+  unsigned flags = 0;
+  bool converged() const { return (flags & NOT_CONVERGED) == 0; }
+};
+
+namespace internal {
+
+// Compactly supported weight of MeshLab's APSS/RIMLS: (1 - d^2/r^2)^4, C^3 at the border.
+inline double pss_weight(double d2_over_r2)
+{
+  if (d2_over_r2 >= 1) return 0;
+  const double a = 1 - d2_over_r2;
+  const double a2 = a * a;
+  return a2 * a2;
+}
+
+// A weighted neighbourhood in the local frame of a query point q: y_i = (p_i - q) / r.
+struct Neighborhood
+{
+  std::vector<std::uint32_t> index;
+  std::vector<Vector3> y;       // local positions
+  std::vector<double> d2;       // |y_i|^2
+  double radius = 0;
+  unsigned flags = 0;
+};
+
+/*
+  Shared implementation of the LocalPointSetSurface_3 concept (CRTP). A model provides
+    Algebraic_sphere fit(const Vector3& q, const Neighborhood&, unsigned& flags) const;
+  the base supplies the support rule, the implicit function, the projection loop and the
+  kernel-typed interface. Every model is a shared pointer to the samples plus a scale:
+  cheap to copy, const member functions are thread safe.
+*/
+template <class Derived, class GeomTraits>
+class Local_PSS_base
+{
+public:
+  using Geom_traits = GeomTraits;
+  using FT = typename GeomTraits::FT;
+  using Point_3 = typename GeomTraits::Point_3;
+  using Vector_3 = typename GeomTraits::Vector_3;
+  using Sample_set = PSS_sample_set_3;
+
+  Local_PSS_base(std::shared_ptr<const PSS_sample_set_3> samples, Length scale)
+    : m_samples(std::move(samples))
+  {
+    if (!m_samples) throw Invalid_parameter("null sample set");
+    scale.check_positive("the scale t");
+    m_t = scale.resolve(m_samples->average_spacing());
+    m_tolerance = 1e-7 * m_t;
+  }
+
+  const std::shared_ptr<const PSS_sample_set_3>& sample_set() const { return m_samples; }
+  const PSS_sample_set_3& samples() const { return *m_samples; }
+  /// The scale t (absolute).
+  double scale() const { return m_t; }
+  /// Minimum number of samples in a support (default 8).
+  std::size_t support_neighbors() const { return m_k; }
+  void set_support_neighbors(std::size_t k) { if (k < 1) throw Invalid_parameter("support_neighbors must be >= 1"); m_k = k; }
+  /// The same model at another scale, sharing the samples.
+  Derived at_scale(Length t) const { Derived d(static_cast<const Derived&>(*this)); d.reset_scale(t); return d; }
+
+  void set_projection_tolerance(double tol) { m_tolerance = tol; }
+  void set_max_iterations(int it) { m_max_iterations = it; }
+  int max_iterations() const { return m_max_iterations; }
+
+  // ---- support rule --------------------------------------------------------------
+  // r(x) = max(t, 1.5 d_k(x)), d_k the distance to the k-th nearest sample: continuous in x,
+  // never fewer than k neighbours, flagged SUPPORT_GROWN when r > t.
+  void gather(const Vector3& q, Neighborhood& nb) const
+  {
+    thread_local std::vector<Neighbor> found;
+    thread_local std::vector<double> dist;
+    const PSS_sample_set_3& S = *m_samples;
+    double r = m_t;
+    nb.flags = 0;
+    S.radius_search(q, r, found);
+    double dk2 = 0;
+    if (found.size() >= m_k) {
+      dist.resize(found.size());
+      for (std::size_t i = 0; i < found.size(); ++i) dist[i] = found[i].second;
+      std::nth_element(dist.begin(), dist.begin() + (m_k - 1), dist.end());
+      dk2 = dist[m_k - 1];
+    } else {
+      S.k_nearest(q, m_k, found);
+      dk2 = found.back().second;
+    }
+    const double grown = 1.5 * std::sqrt(dk2);
+    if (grown > r) {
+      r = grown;
+      nb.flags |= SUPPORT_GROWN;
+      S.radius_search(q, r, found);
+    }
+    nb.radius = r;
+    const double inv_r = 1 / r;
+    nb.index.resize(found.size());
+    nb.y.resize(found.size());
+    nb.d2.resize(found.size());
+    for (std::size_t i = 0; i < found.size(); ++i) {
+      nb.index[i] = found[i].first;
+      nb.y[i] = (S.point(found[i].first) - q) * inv_r;
+      nb.d2[i] = nb.y[i].squaredNorm();
+    }
+  }
+
+  // The primitive fitted at q, with its flags.
+  Algebraic_sphere primitive(const Vector3& q, unsigned& flags) const
+  {
+    thread_local Neighborhood nb;
+    gather(q, nb);
+    flags = nb.flags;
+    Algebraic_sphere s = derived().fit(q, nb, flags);
+    return s;
+  }
+
+  // ---- the point set surface -------------------------------------------------------
+  /// f(x): signed distance from x to the primitive fitted at x (negative inside).
+  PSS_evaluation evaluate(const Vector3& x) const
+  {
+    PSS_evaluation e;
+    const Algebraic_sphere s = primitive(x, e.flags);
+    e.value = s.distance(x);
+    e.normal = s.normal(x);
+    return e;
+  }
+
+  /// Gradient of f by central differences (step 1e-4 t); the primitive normal of
+  /// `evaluate()` is its first-order approximation and is what the algorithms use.
+  Vector3 gradient(const Vector3& x) const
+  {
+    const double h = 1e-4 * m_t;
+    Vector3 g;
+    for (int a = 0; a < 3; ++a) {
+      Vector3 xp = x, xm = x;
+      xp[a] += h; xm[a] -= h;
+      g[a] = (evaluate(xp).value - evaluate(xm).value) / (2 * h);
+    }
+    return g;
+  }
+
+  /// Projection of x onto the surface: the almost-orthogonal MLS projection (x is
+  /// projected onto the primitive fitted at the current iterate until the iterate moves
+  /// less than the tolerance, default 1e-7 t; at most 30 iterations).
+  PSS_projection project(const Vector3& x) const
+  {
+    PSS_projection r;
+    Vector3 q = x;
+    unsigned flags = 0, all_flags = 0;
+    Algebraic_sphere s;
+    r.flags = NOT_CONVERGED;
+    for (int it = 1; it <= m_max_iterations; ++it) {
+      s = primitive(q, flags);
+      all_flags |= flags;
+      const Vector3 qn = s.project(x);
+      r.iterations = it;
+      const double move = (qn - q).norm();
+      q = qn;
+      if (!std::isfinite(move)) { q = x; break; }
+      if (move <= m_tolerance) { r.flags = 0; break; }
+    }
+    r.flags |= all_flags;  // what any iteration needed
+    r.point = q;
+    r.normal = s.normal(q);
+    return r;
+  }
+
+  // ---- kernel-typed interface ----------------------------------------------------
+  /// The implicit function (model of CGAL's `ImplicitFunction` value semantics).
+  FT operator()(const Point_3& p) const { return FT(evaluate(to_vector3(p)).value); }
+  Point_3 project(const Point_3& p) const { return to_point(project(to_vector3(p)).point); }
+  Vector_3 normal(const Point_3& p) const { const Vector3 n = evaluate(to_vector3(p)).normal; return Vector_3(n.x(), n.y(), n.z()); }
+
+  static Vector3 to_vector3(const Point_3& p)
+  { return Vector3(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())); }
+  static Point_3 to_point(const Vector3& v) { return Point_3(v.x(), v.y(), v.z()); }
+
+protected:
+  void reset_scale(Length t)
+  {
+    t.check_positive("the scale t");
+    const double old = m_t;
+    m_t = t.resolve(m_samples->average_spacing());
+    m_tolerance *= m_t / old;
+  }
+  const Derived& derived() const { return static_cast<const Derived&>(*this); }
+
+  // Fallback plane: weighted centroid and normalized weighted mean normal (nearest sample's
+  // normal if the mean normal vanishes).
+  Algebraic_sphere fallback_plane(const Vector3& q, const Neighborhood& nb, unsigned& flags) const
+  {
+    flags |= PLANE_FALLBACK;
+    double W = 0; Vector3 c = Vector3::Zero(), n = Vector3::Zero();
+    std::size_t nearest = 0;
+    for (std::size_t i = 0; i < nb.y.size(); ++i) {
+      const double w = pss_weight(nb.d2[i]) + 1e-30;
+      W += w; c += w * nb.y[i]; n += w * m_samples->normal(nb.index[i]);
+      if (nb.d2[i] < nb.d2[nearest]) nearest = i;
+    }
+    c /= W;
+    if (n.norm() < 1e-6 * W) n = m_samples->normal(nb.index[nearest]);
+    return Algebraic_sphere::plane(q, nb.radius, c, n.normalized());
+  }
+
+  std::shared_ptr<const PSS_sample_set_3> m_samples;
+  double m_t = 0;
+  double m_tolerance = 0;
+  int m_max_iterations = 30;
+  std::size_t m_k = 8;
+};
+
+} // namespace internal
+} // namespace NLPSS
+} // namespace CGAL
+
+#endif

@@ -1,0 +1,69 @@
+// Copyright (c) 2026 The NLPSS package authors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef CGAL_NLPSS_INTERNAL_PARALLEL_FOR_H
+#define CGAL_NLPSS_INTERNAL_PARALLEL_FOR_H
+
+// The one place where this package runs loops in parallel, reports progress and honours
+// cancellation. Iterations are independent and each writes only its own output, so results
+// are bit-identical for any number of threads.
+
+#include <CGAL/tags.h>
+#include <algorithm>
+#include <functional>
+#include <type_traits>
+
+#ifdef CGAL_LINKED_WITH_TBB
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#endif
+
+namespace CGAL {
+namespace NLPSS {
+namespace internal {
+
+/// Progress callback as in CGAL's Point_set_processing_3: called with a fraction in [0, 1]
+/// from the calling thread; returning false cancels.
+using Callback = std::function<bool(double)>;
+
+// Maps the progress of a sub-task onto [begin, end] of the caller's callback.
+inline Callback sub_callback(const Callback& cb, double begin, double end)
+{
+  if (!cb) return Callback();
+  return [cb, begin, end](double f) { return cb(begin + (end - begin) * f); };
+}
+
+// Runs body(i) for i in [0, n). Returns false if the callback cancelled; the iterations
+// already done are then done, the rest not.
+template <class ConcurrencyTag, class Body>
+bool parallel_for(std::size_t n, const Body& body, const Callback& callback = Callback())
+{
+  constexpr bool parallel =
+#ifdef CGAL_LINKED_WITH_TBB
+      std::is_convertible<ConcurrencyTag, Parallel_tag>::value;
+#else
+      false;  // without TBB, Parallel_tag runs sequentially
+#endif
+  // Batches keep callback calls in the calling thread and about 200 per loop.
+  const std::size_t batch = callback ? (std::max<std::size_t>)(64, n / 200 + 1) : n;
+  for (std::size_t begin = 0; begin < n; begin += batch) {
+    const std::size_t end = (std::min)(n, begin + batch);
+    if constexpr (parallel) {
+#ifdef CGAL_LINKED_WITH_TBB
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(begin, end, 16),
+                        [&](const tbb::blocked_range<std::size_t>& r) {
+                          for (std::size_t i = r.begin(); i != r.end(); ++i) body(i);
+                        });
+#endif
+    } else {
+      for (std::size_t i = begin; i < end; ++i) body(i);
+    }
+    if (callback && !callback(double(end) / double(n))) return false;
+  }
+  return true;
+}
+
+} // namespace internal
+} // namespace NLPSS
+} // namespace CGAL
+
+#endif

@@ -1,0 +1,220 @@
+// Copyright (c) 2026 The NLPSS package authors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef CGAL_PSS_SAMPLE_SET_3_H
+#define CGAL_PSS_SAMPLE_SET_3_H
+
+#include <CGAL/NLPSS/exceptions.h>
+
+#include <CGAL/Named_function_parameters.h>
+#include <CGAL/boost/graph/named_params_helper.h>
+#include <CGAL/Simple_cartesian.h>
+#include <CGAL/compute_average_spacing.h>
+#include <CGAL/property_map.h>
+
+#include <Eigen/Core>
+#include <Eigen/Eigenvalues>
+#include <nanoflann.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace CGAL {
+
+namespace NLPSS {
+using Vector3 = Eigen::Vector3d;
+/// One neighbour found by a search: sample index and squared distance.
+using Neighbor = std::pair<std::uint32_t, double>;
+} // namespace NLPSS
+
+/*!
+\ingroup PkgNLPSSRef
+
+\brief The oriented samples every point set surface model of this package is defined over.
+
+Copies the points and normals of the input into double precision arrays (nothing the user
+gave is modified), normalizes the normals, builds a 3D kd-tree (nanoflann) and computes the
+<em>average spacing</em> `s`, the unit of every scale in this package:
+`s = CGAL::compute_average_spacing(points, 6)`, i.e. the mean over all samples of the
+average distance to their 6 nearest neighbours (CGAL counts the query sample itself, so
+`s` is 6/7 of the mean distance to the 6 nearest other samples).
+
+The set is immutable after construction; models share it through a `std::shared_ptr`, so
+they are cheap to copy and const member functions are thread safe.
+
+\throws CGAL::NLPSS::Invalid_point_set if the input has fewer than
+`minimum_number_of_samples` samples, a NaN or infinite coordinate, a zero, NaN or infinite
+normal, all samples at one point, or all samples on one line.
+*/
+class PSS_sample_set_3
+{
+public:
+  using Vector3 = NLPSS::Vector3;
+  using Neighbor = NLPSS::Neighbor;
+
+  /// The smallest accepted point set: the support rule of the models needs 8 neighbours.
+  static constexpr std::size_t minimum_number_of_samples = 8;
+
+  /*!
+  Builds the sample set from a range with a point and a normal property map.
+  \tparam PointRange a model of `ConstRange`.
+  \param points the input samples.
+  \param np named parameters among `point_map` and `normal_map` (required: this package
+  needs oriented normals; estimate them with `CGAL::jet_estimate_normals()` and orient them
+  with `CGAL::mst_orient_normals()` first).
+  */
+  template <typename PointRange, typename NamedParameters = parameters::Default_named_parameters>
+  explicit PSS_sample_set_3(const PointRange& points,
+                            const NamedParameters& np = parameters::default_values())
+  {
+    using NP_helper = Point_set_processing_3_np_helper<PointRange, NamedParameters>;
+    static_assert(NP_helper::has_normal_map(),
+                  "NLPSS needs oriented normals: pass CGAL::parameters::normal_map(...)");
+    auto point_map = NP_helper::get_const_point_map(points, np);
+    auto normal_map = NP_helper::get_normal_map(points, np);
+    std::vector<Vector3> p, n;
+    p.reserve(std::distance(points.begin(), points.end()));
+    n.reserve(p.capacity());
+    for (const auto& v : points) {
+      const auto& q = get(point_map, v);
+      const auto& m = get(normal_map, v);
+      p.emplace_back(CGAL::to_double(q.x()), CGAL::to_double(q.y()), CGAL::to_double(q.z()));
+      n.emplace_back(CGAL::to_double(m.x()), CGAL::to_double(m.y()), CGAL::to_double(m.z()));
+    }
+    init(std::move(p), std::move(n));
+  }
+
+  /// Builds the sample set from arrays of positions and (oriented, not necessarily unit) normals.
+  PSS_sample_set_3(std::vector<Vector3> points, std::vector<Vector3> normals)
+  {
+    init(std::move(points), std::move(normals));
+  }
+
+  PSS_sample_set_3(const PSS_sample_set_3&) = delete;
+  PSS_sample_set_3& operator=(const PSS_sample_set_3&) = delete;
+
+  std::size_t size() const { return m_points.size(); }
+  const Vector3& point(std::size_t i) const { return m_points[i]; }
+  /// The unit normal of sample `i`.
+  const Vector3& normal(std::size_t i) const { return m_normals[i]; }
+  const std::vector<Vector3>& points() const { return m_points; }
+  const std::vector<Vector3>& normals() const { return m_normals; }
+
+  /// The average spacing `s` (see the class documentation), the unit of all scales.
+  double average_spacing() const { return m_spacing; }
+  /// Length of the diagonal of the axis-aligned bounding box.
+  double bbox_diagonal() const { return (m_max - m_min).norm(); }
+  const Vector3& bbox_min() const { return m_min; }
+  const Vector3& bbox_max() const { return m_max; }
+  /// Centroid of the samples.
+  const Vector3& centroid() const { return m_centroid; }
+
+  /// All samples strictly closer than `radius` to `q`, in kd-tree order (deterministic).
+  void radius_search(const Vector3& q, double radius, std::vector<Neighbor>& out) const
+  {
+    out.clear();
+    nanoflann::RadiusResultSet<double, std::uint32_t> result(radius * radius, out);
+    m_tree->findNeighbors(result, q.data(), nanoflann::SearchParams(32, 0, false));
+  }
+
+  /// The `k` nearest samples of `q` (fewer if the set is smaller), sorted by distance.
+  void k_nearest(const Vector3& q, std::size_t k, std::vector<Neighbor>& out) const
+  {
+    k = (std::min)(k, size());
+    std::vector<std::uint32_t> idx(k);
+    std::vector<double> d2(k);
+    nanoflann::KNNResultSet<double, std::uint32_t> result(k);
+    result.init(idx.data(), d2.data());
+    m_tree->findNeighbors(result, q.data(), nanoflann::SearchParams());
+    out.resize(result.size());
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] = Neighbor(idx[i], d2[i]);
+  }
+
+  /// Distance from `q` to its nearest sample and the index of that sample.
+  Neighbor nearest(const Vector3& q) const
+  {
+    std::uint32_t idx = 0;
+    double d2 = 0;
+    nanoflann::KNNResultSet<double, std::uint32_t> result(1);
+    result.init(&idx, &d2);
+    m_tree->findNeighbors(result, q.data(), nanoflann::SearchParams());
+    return Neighbor(idx, d2);
+  }
+
+private:
+  struct Adaptor
+  {
+    const std::vector<Vector3>* pts;
+    std::size_t kdtree_get_point_count() const { return pts->size(); }
+    double kdtree_get_pt(std::size_t i, std::size_t d) const { return (*pts)[i][d]; }
+    template <class BBOX> bool kdtree_get_bbox(BBOX&) const { return false; }
+  };
+  using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Adaptor>,
+                                                   Adaptor, 3, std::uint32_t>;
+
+  void init(std::vector<Vector3> points, std::vector<Vector3> normals)
+  {
+    using NLPSS::Invalid_point_set;
+    if (points.size() != normals.size())
+      throw Invalid_point_set("the number of normals differs from the number of points");
+    if (points.size() < minimum_number_of_samples)
+      throw Invalid_point_set(std::to_string(points.size()) + " samples given, at least " +
+                              std::to_string(minimum_number_of_samples) + " are needed");
+    if (points.size() >= (std::size_t(1) << 31))
+      throw Invalid_point_set("more than 2^31 samples");
+    m_min = m_max = points[0];
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (!points[i].allFinite())
+        throw Invalid_point_set("sample " + std::to_string(i) + " has a NaN or infinite coordinate");
+      const double len = normals[i].norm();
+      if (!std::isfinite(len) || len < 1e-12)
+        throw Invalid_point_set("sample " + std::to_string(i) +
+                                " has a zero, NaN or infinite normal (estimate and orient normals "
+                                "first, e.g. CGAL::jet_estimate_normals + CGAL::mst_orient_normals)");
+      normals[i] /= len;
+      m_min = m_min.cwiseMin(points[i]);
+      m_max = m_max.cwiseMax(points[i]);
+      sum += points[i];
+    }
+    m_centroid = sum / double(points.size());
+    if (!((m_max - m_min).norm() > 0))
+      throw Invalid_point_set("all samples are at one point");
+    // Collinearity: the covariance of the samples has rank 1.
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (const auto& p : points) { const Vector3 d = p - m_centroid; cov += d * d.transpose(); }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov, Eigen::EigenvaluesOnly);
+    const Eigen::Vector3d ev = eig.eigenvalues();
+    if (!(ev[1] > 1e-20 * ev[2]))
+      throw Invalid_point_set("all samples lie on one line");
+
+    m_points = std::move(points);
+    m_normals = std::move(normals);
+    m_adaptor.pts = &m_points;
+    m_tree.reset(new Tree(3, m_adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10)));
+    m_tree->buildIndex();
+
+    // The package's length unit, computed by CGAL itself so the definition is CGAL's exactly.
+    using K = Simple_cartesian<double>;
+    std::vector<K::Point_3> cp;
+    cp.reserve(m_points.size());
+    for (const auto& p : m_points) cp.emplace_back(p.x(), p.y(), p.z());
+    m_spacing = CGAL::compute_average_spacing<Sequential_tag>(cp, 6);
+    if (!(m_spacing > 0) || !std::isfinite(m_spacing))
+      throw Invalid_point_set("the average spacing is zero: most samples are duplicated");
+  }
+
+  std::vector<Vector3> m_points, m_normals;
+  Vector3 m_min, m_max, m_centroid;
+  double m_spacing = 0;
+  Adaptor m_adaptor;
+  std::unique_ptr<Tree> m_tree;
+};
+
+} // namespace CGAL
+
+#endif // CGAL_PSS_SAMPLE_SET_3_H

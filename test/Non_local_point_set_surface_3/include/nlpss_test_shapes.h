@@ -1,0 +1,285 @@
+// Copyright (c) 2026 The NLPSS package authors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// Ground-truth shapes for tests, benchmarks and the demo: dense triangle meshes of analytic
+// or procedural surfaces (some carrying a regular, repeated relief), sampled with seeded
+// Gaussian noise, and the exact distance to the true surface through a CGAL AABB tree.
+#ifndef NLPSS_TEST_SHAPES_H
+#define NLPSS_TEST_SHAPES_H
+
+#include <CGAL/Simple_cartesian.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/jet_estimate_normals.h>
+#include <CGAL/property_map.h>
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <random>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace nlpss_test {
+
+using K = CGAL::Simple_cartesian<double>;
+using Point = K::Point_3;
+using Vector = K::Vector_3;
+using Point_with_normal = std::pair<Point, Vector>;
+using Point_list = std::vector<Point_with_normal>;
+
+struct Mesh
+{
+  std::string name;
+  std::vector<Point> vertices;
+  std::vector<std::array<std::uint32_t, 3>> faces;
+};
+
+// Deterministic across standard libraries (std::normal_distribution is not).
+struct Rng
+{
+  std::mt19937_64 g;
+  explicit Rng(std::uint64_t seed) : g(seed) {}
+  double uniform() { return (g() >> 11) * (1.0 / 9007199254740992.0); }
+  double gaussian()
+  {
+    double u1 = uniform();
+    while (u1 <= 1e-300) u1 = uniform();
+    const double u2 = uniform();
+    return std::sqrt(-2 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+  }
+};
+
+// ---- meshes --------------------------------------------------------------------------
+// Icosphere with every vertex moved to radius(direction).
+inline Mesh radial_mesh(const std::string& name, int level, const std::function<double(const Vector&)>& radius)
+{
+  const double t = (1 + std::sqrt(5.0)) / 2;
+  std::vector<Vector> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+                           {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  for (auto& x : v) x = x / std::sqrt(x.squared_length());
+  std::vector<std::array<std::uint32_t, 3>> f = {
+      {0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+      {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
+      {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+  for (int l = 0; l < level; ++l) {
+    std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> mid;
+    auto midpoint = [&](std::uint32_t a, std::uint32_t b) {
+      auto key = std::make_pair((std::min)(a, b), (std::max)(a, b));
+      auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      Vector m = v[a] + v[b];
+      v.push_back(m / std::sqrt(m.squared_length()));
+      return mid[key] = std::uint32_t(v.size() - 1);
+    };
+    std::vector<std::array<std::uint32_t, 3>> g;
+    g.reserve(f.size() * 4);
+    for (const auto& tr : f) {
+      const std::uint32_t a = midpoint(tr[0], tr[1]), b = midpoint(tr[1], tr[2]), c = midpoint(tr[2], tr[0]);
+      g.push_back({tr[0], a, c}); g.push_back({tr[1], b, a}); g.push_back({tr[2], c, b}); g.push_back({a, b, c});
+    }
+    f.swap(g);
+  }
+  Mesh m;
+  m.name = name;
+  for (const auto& d : v) { const double r = radius(d); m.vertices.push_back(CGAL::ORIGIN + r * d); }
+  m.faces = f;
+  return m;
+}
+
+// Parametric torus, minor radius r(u, v) (u around the axis, v around the tube).
+inline Mesh torus_mesh(const std::string& name, int nu, int nv, double R, const std::function<double(double, double)>& r)
+{
+  Mesh m;
+  m.name = name;
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) {
+      const double u = 2 * M_PI * i / nu, v = 2 * M_PI * j / nv, rr = r(u, v);
+      m.vertices.emplace_back((R + rr * std::cos(v)) * std::cos(u), (R + rr * std::cos(v)) * std::sin(u), rr * std::sin(v));
+    }
+  auto id = [&](int i, int j) { return std::uint32_t(((i + nu) % nu) * nv + (j + nv) % nv); };
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) {
+      m.faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      m.faces.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  return m;
+}
+
+// Height field z = h(x, y) over [-1, 1]^2 (an open surface with a border).
+inline Mesh height_field_mesh(const std::string& name, int n, const std::function<double(double, double)>& h)
+{
+  Mesh m;
+  m.name = name;
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= n; ++j) {
+      const double x = -1 + 2.0 * i / n, y = -1 + 2.0 * j / n;
+      m.vertices.emplace_back(x, y, h(x, y));
+    }
+  auto id = [&](int i, int j) { return std::uint32_t(i * (n + 1) + j); };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      m.faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      m.faces.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  return m;
+}
+
+// Fibonacci lattice directions: centres of the repeated bumps.
+inline std::vector<Vector> fibonacci_directions(int n)
+{
+  std::vector<Vector> d;
+  const double ga = M_PI * (3 - std::sqrt(5.0));
+  for (int i = 0; i < n; ++i) {
+    const double z = 1 - 2 * (i + 0.5) / n, r = std::sqrt(1 - z * z);
+    d.emplace_back(r * std::cos(ga * i), r * std::sin(ga * i), z);
+  }
+  return d;
+}
+
+// A radial relief made of identical bumps (amplitude > 0) or dimples (< 0).
+inline std::function<double(const Vector&)> bump_field(int count, double amplitude, double width)
+{
+  auto centres = std::make_shared<std::vector<Vector>>(fibonacci_directions(count));
+  return [=](const Vector& d) {
+    double r = 1;
+    for (const auto& c : *centres) {
+      const double cosang = (std::max)(-1.0, (std::min)(1.0, d * c));
+      const double a = std::acos(cosang);
+      if (a < 3 * width) r += amplitude * std::exp(-0.5 * (a / width) * (a / width));
+    }
+    return r;
+  };
+}
+
+/// The catalogue of test shapes. `level` trades accuracy of the ground truth for speed.
+inline Mesh make_shape(const std::string& name)
+{
+  if (name == "sphere") return radial_mesh(name, 6, [](const Vector&) { return 1.0; });
+  if (name == "dimpled_sphere") return radial_mesh(name, 7, bump_field(120, -0.04, 0.07));
+  if (name == "bumpy_sphere") return radial_mesh(name, 7, bump_field(120, 0.04, 0.07));
+  if (name == "blob")  // smooth, no repetition
+    return radial_mesh(name, 6, [](const Vector& d) {
+      return 1 + 0.18 * d.x() * d.y() + 0.12 * std::sin(2.0 * d.z() + 0.5) * d.x() + 0.1 * d.z() * d.z();
+    });
+  if (name == "torus") return torus_mesh(name, 384, 192, 1.0, [](double, double) { return 0.4; });
+  if (name == "ridged_torus")
+    return torus_mesh(name, 1536, 256, 1.0, [](double u, double) { return 0.4 + 0.025 * std::cos(36 * u); });
+  if (name == "studded_plane")
+    return height_field_mesh(name, 400, [](double x, double y) {
+      const double p = 0.25, sx = x / p - std::round(x / p), sy = y / p - std::round(y / p);
+      return 0.04 * std::exp(-(sx * sx + sy * sy) / (2 * 0.15 * 0.15));
+    });
+  if (name == "plane") return height_field_mesh(name, 20, [](double, double) { return 0.0; });
+  throw std::invalid_argument("unknown test shape " + name);
+}
+
+inline double bbox_diagonal(const Mesh& m)
+{
+  CGAL::Bbox_3 b;
+  for (const auto& p : m.vertices) b += p.bbox();
+  return std::sqrt((b.xmax() - b.xmin()) * (b.xmax() - b.xmin()) + (b.ymax() - b.ymin()) * (b.ymax() - b.ymin()) +
+                   (b.zmax() - b.zmin()) * (b.zmax() - b.zmin()));
+}
+
+// ---- ground truth distance -----------------------------------------------------------
+class Ground_truth
+{
+public:
+  using Triangle = K::Triangle_3;
+  using Primitive = CGAL::AABB_triangle_primitive<K, std::vector<Triangle>::const_iterator>;
+  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
+
+  explicit Ground_truth(const Mesh& m)
+  {
+    for (const auto& f : m.faces) m_tri.emplace_back(m.vertices[f[0]], m.vertices[f[1]], m.vertices[f[2]]);
+    m_tree.rebuild(m_tri.begin(), m_tri.end());
+    m_tree.accelerate_distance_queries();
+  }
+  double distance(const Point& p) const { return std::sqrt(m_tree.squared_distance(p)); }
+  Vector normal_at(const Point& p) const
+  {
+    const auto pp = m_tree.closest_point_and_primitive(p);
+    const Triangle& t = *pp.second;
+    Vector n = CGAL::cross_product(t[1] - t[0], t[2] - t[0]);
+    return n / std::sqrt(n.squared_length());
+  }
+  const std::vector<Triangle>& triangles() const { return m_tri; }
+
+  struct Errors { double rms = 0, p95 = 0, max = 0; };
+  template <class PointRange>
+  Errors errors(const PointRange& pts) const
+  {
+    std::vector<double> d;
+    for (const auto& p : pts) d.push_back(distance(point_of(p)));
+    Errors e;
+    double s = 0;
+    for (double x : d) { s += x * x; e.max = (std::max)(e.max, x); }
+    e.rms = std::sqrt(s / d.size());
+    std::sort(d.begin(), d.end());
+    e.p95 = d[std::size_t(0.95 * (d.size() - 1))];
+    return e;
+  }
+
+private:
+  static const Point& point_of(const Point& p) { return p; }
+  static const Point& point_of(const Point_with_normal& p) { return p.first; }
+  std::vector<Triangle> m_tri;
+  Tree m_tree;
+};
+
+enum class Normals { exact, estimated };
+
+/// `n` samples uniform by area on the mesh, Gaussian noise of standard deviation `sigma`
+/// (absolute) on every coordinate; normals exact (true surface) or jet-estimated from the
+/// noisy samples and oriented by the true normals.
+inline Point_list sample(const Mesh& m, std::size_t n, double sigma, std::uint64_t seed,
+                         Normals normals = Normals::estimated)
+{
+  Rng rng(seed);
+  std::vector<double> cum;
+  double total = 0;
+  std::vector<Vector> fn;
+  for (const auto& f : m.faces) {
+    const Vector c = CGAL::cross_product(m.vertices[f[1]] - m.vertices[f[0]], m.vertices[f[2]] - m.vertices[f[0]]);
+    const double a = std::sqrt(c.squared_length());
+    total += a;
+    cum.push_back(total);
+    fn.push_back(a > 0 ? c / a : Vector(0, 0, 1));
+  }
+  Point_list out;
+  std::vector<Vector> truth;
+  out.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t f = std::lower_bound(cum.begin(), cum.end(), rng.uniform() * total) - cum.begin();
+    const auto& tr = m.faces[(std::min)(f, m.faces.size() - 1)];
+    double a = rng.uniform(), b = rng.uniform();
+    if (a + b > 1) { a = 1 - a; b = 1 - b; }
+    const Point& p0 = m.vertices[tr[0]];
+    Point p = p0 + a * (m.vertices[tr[1]] - p0) + b * (m.vertices[tr[2]] - p0);
+    const Vector nt = fn[(std::min)(f, m.faces.size() - 1)];
+    if (sigma > 0) p = p + Vector(sigma * rng.gaussian(), sigma * rng.gaussian(), sigma * rng.gaussian());
+    out.emplace_back(p, nt);
+    truth.push_back(nt);
+  }
+  if (normals == Normals::estimated) {
+    CGAL::jet_estimate_normals<CGAL::Sequential_tag>(
+        out, 18, CGAL::parameters::point_map(CGAL::First_of_pair_property_map<Point_with_normal>())
+                     .normal_map(CGAL::Second_of_pair_property_map<Point_with_normal>()));
+    for (std::size_t i = 0; i < n; ++i)
+      if (out[i].second * truth[i] < 0) out[i].second = -out[i].second;
+  }
+  return out;
+}
+
+inline auto point_map() { return CGAL::First_of_pair_property_map<Point_with_normal>(); }
+inline auto normal_map() { return CGAL::Second_of_pair_property_map<Point_with_normal>(); }
+inline auto np() { return CGAL::parameters::point_map(point_map()).normal_map(normal_map()); }
+
+} // namespace nlpss_test
+
+#endif

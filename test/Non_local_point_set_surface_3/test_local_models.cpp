@@ -1,0 +1,315 @@
+// Copyright (c) 2026 The NLPSS package authors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// Ground-truth tests of the five local point set surface models.
+#include <CGAL/APSS_surface_3.h>
+#include <CGAL/HPSS_surface_3.h>
+#include <CGAL/IMLS_surface_3.h>
+#include <CGAL/RIMLS_surface_3.h>
+#include <CGAL/SPSS_surface_3.h>
+#include <CGAL/point_set_surface_projection.h>
+#include <CGAL/Point_set_3.h>
+
+#include <gtest/gtest.h>
+#include <nlpss_test_shapes.h>
+
+#include <cstdio>
+#include <limits>
+
+using namespace nlpss_test;
+using CGAL::NLPSS::Length;
+using CGAL::NLPSS::Vector3;
+using Samples = std::shared_ptr<const CGAL::PSS_sample_set_3>;
+
+namespace {
+
+Samples make_samples(const Point_list& pts) { return std::make_shared<const CGAL::PSS_sample_set_3>(pts, np()); }
+
+Vector3 v3(const Point& p) { return Vector3(p.x(), p.y(), p.z()); }
+
+// Exact samples of a sphere of radius R (Fibonacci lattice, exact normals).
+Point_list sphere_samples(double R, int n, const Vector& c = Vector(0, 0, 0))
+{
+  Point_list out;
+  for (const auto& d : fibonacci_directions(n)) out.emplace_back(CGAL::ORIGIN + c + R * d, d);
+  return out;
+}
+
+template <class Model>
+double rms_after_projection(const Model& m, const Point_list& pts, const Ground_truth& gt)
+{
+  Point_list p = pts;
+  CGAL::project_onto_point_set_surface<CGAL::Parallel_tag>(p, m, np());
+  return gt.errors(p).rms;
+}
+
+} // namespace
+
+TEST(APSS, ReproducesSphereToMachinePrecision)
+{
+  for (double R : {1e-3, 1e-1, 1.0, 1e2, 1e3}) {
+    const Vector c(3 * R, -R, 0.5 * R);  // off-origin: the local frame must handle it
+    const auto samples = make_samples(sphere_samples(R, 3000, c));
+    CGAL::APSS_surface_3<K> apss(samples, Length::spacings(4));
+    Rng rng(7);
+    double worst = 0;
+    for (int i = 0; i < 200; ++i) {
+      Vector3 d(rng.gaussian(), rng.gaussian(), rng.gaussian());
+      d.normalize();
+      const Vector3 x = v3(CGAL::ORIGIN + c) + R * (1 + 0.05 * (rng.uniform() - 0.5)) * d;
+      const auto pr = apss.project(x);
+      ASSERT_TRUE(pr.converged());
+      worst = (std::max)(worst, std::abs((pr.point - v3(CGAL::ORIGIN + c)).norm() - R) / R);
+      // f(x) is the signed distance to the sphere.
+      const double f = apss.evaluate(x).value;
+      EXPECT_NEAR(f, (x - v3(CGAL::ORIGIN + c)).norm() - R, 1e-9 * R);
+    }
+    std::printf("APSS sphere R=%g: max relative radius error %.3g\n", R, worst);
+    EXPECT_LT(worst, 1e-9);
+  }
+}
+
+template <class Model>
+void check_plane_reproduction(const char* name)
+{
+  Point_list pts;
+  Rng rng(3);
+  for (int i = 0; i < 2000; ++i)
+    pts.emplace_back(Point(4 * rng.uniform() - 2, 4 * rng.uniform() - 2, 0.5), Vector(0, 0, 1));
+  const auto samples = make_samples(pts);
+  Model m(samples, Length::spacings(4));
+  double worst = 0, worst_n = 0;
+  for (int i = 0; i < 200; ++i) {
+    const Vector3 x(2 * rng.uniform() - 1, 2 * rng.uniform() - 1, 0.5 + 0.2 * (rng.uniform() - 0.5));
+    const auto pr = m.project(x);
+    worst = (std::max)(worst, std::abs(pr.point.z() - 0.5));
+    worst_n = (std::max)(worst_n, (pr.normal - Vector3::UnitZ()).norm());
+    EXPECT_NEAR(pr.point.x(), x.x(), 1e-12);
+    EXPECT_NEAR(m.evaluate(x).value, x.z() - 0.5, 1e-12);
+  }
+  std::printf("%s plane: max |z - z0| %.3g, max normal error %.3g\n", name, worst, worst_n);
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_LT(worst_n, 1e-12);
+}
+
+TEST(AllModels, ReproducePlaneExactly)
+{
+  check_plane_reproduction<CGAL::SPSS_surface_3<K>>("SPSS");
+  check_plane_reproduction<CGAL::IMLS_surface_3<K>>("IMLS");
+  check_plane_reproduction<CGAL::APSS_surface_3<K>>("APSS");
+  check_plane_reproduction<CGAL::RIMLS_surface_3<K>>("RIMLS");
+  check_plane_reproduction<CGAL::HPSS_surface_3<K>>("HPSS");
+}
+
+struct Noisy_case
+{
+  Mesh mesh;
+  Ground_truth gt;
+  Point_list pts;
+  Samples samples;
+  double noisy_rms;
+  explicit Noisy_case(const std::string& shape, std::size_t n = 20000)
+    : mesh(make_shape(shape)), gt(mesh)
+  {
+    pts = sample(mesh, n, 0.005 * bbox_diagonal(mesh), 11);
+    samples = make_samples(pts);
+    noisy_rms = gt.errors(pts).rms;
+  }
+};
+
+TEST(AllModels, DenoiseNoisySphereAndTorus)
+{
+  for (const char* shape : {"sphere", "torus"}) {
+    Noisy_case c(shape);
+    for (double t : {4.0, 8.0}) {
+      const Length L = Length::spacings(t);
+      const double spss = rms_after_projection(CGAL::SPSS_surface_3<K>(c.samples, L), c.pts, c.gt);
+      const double imls = rms_after_projection(CGAL::IMLS_surface_3<K>(c.samples, L), c.pts, c.gt);
+      const double apss = rms_after_projection(CGAL::APSS_surface_3<K>(c.samples, L), c.pts, c.gt);
+      const double rimls = rms_after_projection(CGAL::RIMLS_surface_3<K>(c.samples, L), c.pts, c.gt);
+      std::printf("%s t=%gs noisy RMS %.4g | reduction: SPSS %.2fx IMLS %.2fx APSS %.2fx RIMLS %.2fx\n", shape, t,
+                  c.noisy_rms, c.noisy_rms / spss, c.noisy_rms / imls, c.noisy_rms / apss, c.noisy_rms / rimls);
+      EXPECT_LT(spss, c.noisy_rms / 2);
+      EXPECT_LT(imls, c.noisy_rms / 2);
+      EXPECT_LT(apss, c.noisy_rms / 2);
+      EXPECT_LT(rimls, c.noisy_rms / 2);
+    }
+  }
+}
+
+TEST(HPSS, InterpolatesSamplesAndIsSmoothBetween)
+{
+  Noisy_case c("sphere", 5000);
+  CGAL::HPSS_surface_3<K> hpss(c.samples, Length::spacings(4));
+  double worst = 0;
+  for (std::size_t i = 0; i < c.samples->size(); i += 7) {
+    const auto pr = hpss.project(c.samples->point(i));
+    worst = (std::max)(worst, (pr.point - c.samples->point(i)).norm());
+    EXPECT_LT((pr.normal - c.samples->normal(i)).norm(), 1e-9);
+  }
+  std::printf("HPSS: max distance of a projected sample to itself %.3g (spacing %.3g)\n", worst,
+              c.samples->average_spacing());
+  EXPECT_LT(worst, 1e-9 * c.samples->average_spacing());
+  // Between two neighbouring samples, f varies continuously: small steps give small changes.
+  const Vector3 a = c.samples->point(0);
+  std::vector<CGAL::NLPSS::Neighbor> nn;
+  c.samples->k_nearest(a, 2, nn);
+  const Vector3 b = c.samples->point(nn[1].first);
+  double prev = hpss.evaluate(a).value, max_jump = 0;
+  for (int k = 1; k <= 1000; ++k) {
+    const double f = hpss.evaluate(a + (b - a) * (k / 1000.0)).value;
+    max_jump = (std::max)(max_jump, std::abs(f - prev));
+    prev = f;
+  }
+  std::printf("HPSS: max jump of f along a segment of 1000 steps: %.3g (segment %.3g)\n", max_jump, (b - a).norm());
+  EXPECT_LT(max_jump, 0.01 * (b - a).norm());
+}
+
+template <class Model>
+void check_invariances(const Noisy_case& c, const char* name)
+{
+  Model m(c.samples, Length::spacings(6));
+  // rigid motion + uniform scale applied to the samples
+  const double scale = 37.5;
+  const Eigen::Matrix3d Rm = Eigen::AngleAxisd(0.7, Vector3(1, 2, 3).normalized()).toRotationMatrix();
+  const Vector3 tr(1e3, -20, 5);
+  std::vector<Vector3> P, N;
+  for (std::size_t i = 0; i < c.samples->size(); ++i) {
+    P.push_back(scale * (Rm * c.samples->point(i)) + tr);
+    N.push_back(Rm * c.samples->normal(i));
+  }
+  auto moved = std::make_shared<const CGAL::PSS_sample_set_3>(P, N);
+  EXPECT_NEAR(moved->average_spacing(), scale * c.samples->average_spacing(), 1e-9 * moved->average_spacing());
+  Model mm(moved, Length::spacings(6));
+  double worst = 0, idem = 0;
+  for (std::size_t i = 0; i < c.samples->size(); i += 97) {
+    const Vector3 x = c.samples->point(i);
+    const auto a = m.project(x);
+    const auto b = mm.project(scale * (Rm * x) + tr);
+    worst = (std::max)(worst, (scale * (Rm * a.point) + tr - b.point).norm() / (scale * c.samples->average_spacing()));
+    idem = (std::max)(idem, (m.project(a.point).point - a.point).norm() / c.samples->average_spacing());
+  }
+  std::printf("%s: invariance error %.3g s, idempotence error %.3g s\n", name, worst, idem);
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_LT(idem, 1e-5);
+}
+
+TEST(AllModels, IdempotentAndInvariantUnderSimilarity)
+{
+  Noisy_case c("torus", 5000);
+  check_invariances<CGAL::SPSS_surface_3<K>>(c, "SPSS");
+  check_invariances<CGAL::IMLS_surface_3<K>>(c, "IMLS");
+  check_invariances<CGAL::APSS_surface_3<K>>(c, "APSS");
+  check_invariances<CGAL::RIMLS_surface_3<K>>(c, "RIMLS");
+  check_invariances<CGAL::HPSS_surface_3<K>>(c, "HPSS");
+}
+
+TEST(AllModels, SequentialEqualsParallelAndRuns_Repeat)
+{
+  Noisy_case c("torus", 5000);
+  CGAL::APSS_surface_3<K> apss(c.samples, Length::spacings(6));
+  Point_list a = c.pts, b = c.pts, d = c.pts;
+  CGAL::project_onto_point_set_surface<CGAL::Sequential_tag>(a, apss, np());
+  CGAL::project_onto_point_set_surface<CGAL::Parallel_tag>(b, apss, np());
+  CGAL::project_onto_point_set_surface<CGAL::Parallel_tag>(d, apss, np());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].first, b[i].first);
+    ASSERT_EQ(a[i].second, b[i].second);
+    ASSERT_EQ(b[i].first, d[i].first);
+  }
+}
+
+TEST(AllModels, CallbackCancelsAndLeavesInputUnchanged)
+{
+  Noisy_case c("sphere", 3000);
+  CGAL::APSS_surface_3<K> apss(c.samples, Length::spacings(4));
+  Point_list p = c.pts;
+  double last = -1;
+  const bool done = CGAL::project_onto_point_set_surface<CGAL::Parallel_tag>(
+      p, apss, np().callback([&](double f) { last = f; return f < 0.3; }));
+  EXPECT_FALSE(done);
+  EXPECT_GE(last, 0.3);
+  for (std::size_t i = 0; i < p.size(); ++i) ASSERT_EQ(p[i].first, c.pts[i].first);
+}
+
+TEST(SampleSet, RejectsInvalidInputWithClearErrors)
+{
+  using CGAL::NLPSS::Invalid_point_set;
+  using CGAL::NLPSS::Invalid_parameter;
+  Point_list good = sphere_samples(1, 100);
+  EXPECT_THROW(make_samples(Point_list()), Invalid_point_set);
+  EXPECT_THROW(make_samples(Point_list(good.begin(), good.begin() + 7)), Invalid_point_set);
+  EXPECT_NO_THROW(make_samples(Point_list(good.begin(), good.begin() + 8)));
+  for (double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    Point_list p = good;
+    p[5].first = Point(bad, 0, 0);
+    EXPECT_THROW(make_samples(p), Invalid_point_set);
+    p = good;
+    p[5].second = Vector(0, bad, 0);
+    EXPECT_THROW(make_samples(p), Invalid_point_set);
+  }
+  Point_list zero_normal = good;
+  zero_normal[3].second = Vector(0, 0, 0);
+  EXPECT_THROW(make_samples(zero_normal), Invalid_point_set);
+  Point_list one_point(20, Point_with_normal(Point(1, 2, 3), Vector(0, 0, 1)));
+  EXPECT_THROW(make_samples(one_point), Invalid_point_set);
+  Point_list line;
+  for (int i = 0; i < 50; ++i) line.emplace_back(Point(i, 2 * i, 3 * i), Vector(0, 0, 1));
+  EXPECT_THROW(make_samples(line), Invalid_point_set);
+  try {
+    make_samples(zero_normal);
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("normal"), std::string::npos);
+  }
+  const auto s = make_samples(good);
+  EXPECT_THROW(CGAL::APSS_surface_3<K>(s, Length::spacings(0)), Invalid_parameter);
+  EXPECT_THROW(CGAL::APSS_surface_3<K>(s, Length::absolute(-1)), Invalid_parameter);
+  EXPECT_THROW(CGAL::APSS_surface_3<K>(s, Length::spacings(std::numeric_limits<double>::quiet_NaN())),
+               Invalid_parameter);
+}
+
+TEST(SampleSet, SpacingIsCGALsAverageSpacing)
+{
+  Noisy_case c("sphere", 3000);
+  std::vector<Point> p;
+  for (const auto& x : c.pts) p.push_back(x.first);
+  EXPECT_DOUBLE_EQ(c.samples->average_spacing(), CGAL::compute_average_spacing<CGAL::Sequential_tag>(p, 6));
+}
+
+TEST(AllModels, DegenerateButValidInput)
+{
+  // Duplicated samples and a sparse region: results stay finite and near the data, flagged.
+  Point_list pts = sphere_samples(1, 2000);
+  for (int i = 0; i < 500; ++i) pts.push_back(pts[i]);              // duplicates
+  pts.emplace_back(Point(0, 0, 3), Vector(0, 0, 1));                  // an isolated sample
+  const auto s = make_samples(pts);
+  CGAL::APSS_surface_3<K> apss(s, Length::spacings(3));
+  const auto far = apss.project(Vector3(0, 0, 2.5));
+  EXPECT_TRUE(far.point.allFinite());
+  EXPECT_TRUE(far.flags & CGAL::NLPSS::SUPPORT_GROWN);
+  EXPECT_LT(std::sqrt(s->nearest(far.point).second), 1.0);  // stays near the data
+  const auto on = apss.project(Vector3(0.6, 0.8, 0.01));
+  EXPECT_NEAR(on.point.norm(), 1, 1e-6);
+  EXPECT_FALSE(on.flags & CGAL::NLPSS::SUPPORT_GROWN);
+  // A coplanar but collinear-in-places neighbourhood: a scan line.
+  Point_list scan;
+  for (int i = 0; i < 200; ++i) scan.emplace_back(Point(0.01 * i, 0, 0), Vector(0, 0, 1));
+  for (int i = 0; i < 200; ++i) scan.emplace_back(Point(0.01 * i, 1, 0), Vector(0, 0, 1));
+  const auto ss = make_samples(scan);
+  for (double t : {2.0, 10.0}) {
+    CGAL::APSS_surface_3<K> a(ss, Length::spacings(t));
+    const auto r = a.project(Vector3(1, 0.01, 0.05));
+    EXPECT_TRUE(r.point.allFinite());
+    EXPECT_NEAR(r.point.z(), 0, 1e-9);
+  }
+}
+
+TEST(AllModels, WorksOnPointSet3)
+{
+  CGAL::Point_set_3<Point> ps;
+  ps.add_normal_map();
+  for (const auto& p : sphere_samples(2, 2000)) ps.insert(p.first, p.second);
+  CGAL::APSS_surface_3<K> apss(ps, Length::spacings(4), ps.parameters());
+  CGAL::project_onto_point_set_surface<CGAL::Parallel_tag>(ps, apss, ps.parameters());
+  for (auto idx : ps) EXPECT_NEAR(std::sqrt((ps.point(idx) - CGAL::ORIGIN).squared_length()), 2, 1e-9);
+}
