@@ -1,1 +1,10 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
+cmake_minimum_required(VERSION 3.16)
+project(Non_local_point_set_surface_3_Benchmarks LANGUAGES CXX)
+if(NOT TARGET CGAL::Non_local_point_set_surface_3)
+  find_package(CGAL_Non_local_point_set_surface_3 REQUIRED)
+endif()
+set(NLPSS_TEST_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/../../test/Non_local_point_set_surface_3/include)
+add_executable(nlpss_accuracy nlpss_accuracy.cpp)
+target_include_directories(nlpss_accuracy PRIVATE ${NLPSS_TEST_INCLUDE})
+target_link_libraries(nlpss_accuracy PRIVATE CGAL::Non_local_point_set_surface_3)

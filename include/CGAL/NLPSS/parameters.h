@@ -1,0 +1,95 @@
+// Copyright (c) 2026 The NLPSS package authors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef CGAL_NLPSS_PARAMETERS_H
+#define CGAL_NLPSS_PARAMETERS_H
+
+#include <CGAL/NLPSS/Length.h>
+#include <CGAL/NLPSS/exceptions.h>
+
+#include <optional>
+#include <string>
+
+namespace CGAL {
+namespace NLPSS {
+
+/// \ingroup PkgNLPSSRef
+/// How the patch is rotated about the normal to make descriptors rotation invariant.
+enum class Orientation {
+  /// The paper's eq. (7): the axis points along the Gaussian-weighted patch gradient.
+  /// Undefined where the gradient vanishes (plateaus, tops of bumps, ridge crests).
+  gradient,
+  /// The dominant axis of the Gaussian-weighted structure tensor of the patch, well defined
+  /// at ridges and crests; its sign (defined by the gradient, hence unreliable where the
+  /// gradient is weak) is made irrelevant by comparing patches also rotated by 180 degrees
+  /// (the minimum of both distances; an exact permutation of the grid). Default.
+  structure_tensor
+};
+
+/// \ingroup PkgNLPSSRef
+/// Which per-sample value the non-local mean averages.
+enum class Estimator {
+  /// The paper's eq. (5): the raw displacement m(p_i) = f^t0(p_i) of eq. (4).
+  displacement,
+  /// The fine-scale displacement at the patch centre, -M_i(0, 0) = -f^t1(Pi^t0(p_i)): the
+  /// value that the patch descriptor actually describes (see the user manual's study).
+  patch_centre
+};
+
+/*!
+\ingroup PkgNLPSSRef
+\brief The parameters of the non-local point set surface (the arguments that CGAL's closed
+named-parameter list cannot carry). Lengths default to multiples of the average spacing `s`.
+*/
+struct Parameters
+{
+  /// Coarse scale t0 of the base surface S_t0 (paper: 10 to 20 s).
+  Length t0 = Length::spacings(15);
+  /// Fine scale t1 of the patch values (paper: 2 to 4 s). Must be smaller than t0.
+  Length t1 = Length::spacings(3);
+  /// Side l of the square patch on the tangent plane; default t0 / 3 (paper section III.C).
+  std::optional<Length> patch_size;
+  /// Patch resolution n: patches of (2n + 1)^2 values (paper: 5 x 5, n = 2).
+  int patch_resolution = 2;
+  /// Similarity h of eq. (9), absolute. Default: `h_factor` times the estimated noise of the
+  /// patch distances (see `Non_local_point_set_surface_3::estimated_patch_noise()`).
+  std::optional<double> h;
+  /// Multiplier of the automatic h.
+  double h_factor = 1.0;
+  /// Weight alpha of the spatial fallback kernel (paper section III.C, last paragraph).
+  double alpha = 0.01;
+  /// Scale of the spatial fallback kernel; default t0.
+  std::optional<Length> alpha_scale;
+  Orientation orientation = Orientation::structure_tensor;
+  Estimator estimator = Estimator::patch_centre;
+
+  /// The paper's formulation: eq. (5) on raw displacements, gradient orientation (eq. 7).
+  static Parameters paper()
+  {
+    Parameters p;
+    p.orientation = Orientation::gradient;
+    p.estimator = Estimator::displacement;
+    return p;
+  }
+
+  /// Throws `Invalid_parameter` on non-positive lengths, `t1 >= t0`, `n < 1`, `h <= 0`, `alpha < 0`.
+  void validate(double spacing) const
+  {
+    t0.check_positive("t0");
+    t1.check_positive("t1");
+    if (!(t1.resolve(spacing) < t0.resolve(spacing)))
+      throw Invalid_parameter("t1 must be smaller than t0 (t1 = " + std::to_string(t1.resolve(spacing)) +
+                              ", t0 = " + std::to_string(t0.resolve(spacing)) + ")");
+    if (patch_size) patch_size->check_positive("the patch size l");
+    if (patch_resolution < 1 || patch_resolution > 16)
+      throw Invalid_parameter("the patch resolution n must be in [1, 16] (got " + std::to_string(patch_resolution) + ")");
+    if (h && (!(*h > 0) || !std::isfinite(*h))) throw Invalid_parameter("h must be finite and positive");
+    if (!(h_factor > 0) || !std::isfinite(h_factor)) throw Invalid_parameter("h_factor must be finite and positive");
+    if (!(alpha >= 0) || !std::isfinite(alpha)) throw Invalid_parameter("alpha must be finite and non-negative");
+    if (alpha_scale) alpha_scale->check_positive("alpha_scale");
+  }
+};
+
+} // namespace NLPSS
+} // namespace CGAL
+
+#endif

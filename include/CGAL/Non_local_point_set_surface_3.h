@@ -1,0 +1,419 @@
+// Copyright (c) 2026 The NLPSS package authors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef CGAL_NON_LOCAL_POINT_SET_SURFACE_3_H
+#define CGAL_NON_LOCAL_POINT_SET_SURFACE_3_H
+
+#include <CGAL/APSS_surface_3.h>
+#include <CGAL/NLPSS/parameters.h>
+#include <CGAL/NLPSS/internal/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <memory>
+#include <vector>
+
+namespace CGAL {
+namespace NLPSS {
+
+/// \ingroup PkgNLPSSRef
+/// Thrown by constructors when the `callback` asked to stop.
+class Operation_cancelled : public std::runtime_error
+{
+public:
+  Operation_cancelled() : std::runtime_error("NLPSS: cancelled by the callback") {}
+};
+
+/// \ingroup PkgNLPSSRef
+/// The value, normal and non-local terms of f_NL at a point.
+struct NLPSS_evaluation
+{
+  double value = 0;            ///< f_NL(x), eq. (11)
+  Vector3 normal = Vector3::UnitZ();  ///< n^t0 at Pi^t0(x)
+  Vector3 base_point = Vector3::Zero(); ///< Pi^t0(x)
+  double coarse_value = 0;     ///< f^t0(x) = <x - Pi^t0(x), n^t0>
+  double displacement = 0;     ///< m_NL(x), eq. (5)
+  unsigned flags = 0;
+};
+
+} // namespace NLPSS
+
+/*!
+\ingroup PkgNLPSSRef
+\brief Non-local point set surface (Guillemot, Almansa and Boubekeur 2012) over a local model.
+
+A coarse local surface S_t0 gives a smooth base; the samples' displacements from it are
+denoised by a mean over <em>all</em> samples weighted by the similarity of rotation-normalised
+height patches sampled on S_t0's tangent plane from the fine surface S_t1:
+
+- eq. (4): m(p_i) = <p_i - Pi^t0(p_i), n^t0(Pi^t0(p_i))>;
+- eq. (6): M_x(i, j) = f^t1(x_ij), x_ij on the tangent plane of S_t0 at Pi^t0(x);
+- eq. (7): rotation of the grid about n^t0 (see `NLPSS::Orientation`);
+- eq. (8): d(y, z) = ||M_y - M_z|| / (2n + 1);
+- eq. (9): w_NL = exp(-d^2 / h^2) / Z, blended with alpha times a spatial kernel;
+- eq. (11): f_NL(x) = f^t0(x) - sum_i w(x, p_i) m_i;
+- eq. (10): Pi_NL(x) = Pi^t0(x) + m_NL(x) n^t0.
+
+The descriptor and the spatial kernel are taken at x* = Pi^t0(x), so Pi_NL(x) is a
+single step and idempotent (moving along n^t0 does not change x*). The sum over all samples
+is exact (O(N) per evaluation).
+
+The object is immutable after construction, cheap to copy (shared state) and its const
+member functions are thread safe.
+
+\tparam GeomTraits a model of `Kernel`.
+\tparam LocalModel a model of `LocalPointSetSurface_3` (default APSS, as in the paper).
+\tparam ConcurrencyTag parallelism of the construction (`CGAL::Parallel_if_available_tag` by default).
+*/
+template <class GeomTraits, class LocalModel = APSS_surface_3<GeomTraits>,
+          class ConcurrencyTag = Parallel_if_available_tag>
+class Non_local_point_set_surface_3
+{
+public:
+  using Geom_traits = GeomTraits;
+  using FT = typename GeomTraits::FT;
+  using Point_3 = typename GeomTraits::Point_3;
+  using Vector_3 = typename GeomTraits::Vector_3;
+  using Local_model = LocalModel;
+  using Vector3 = NLPSS::Vector3;
+  using Callback = NLPSS::internal::Callback;
+
+  /*!
+  Builds the operator over shared samples: projects every sample onto S_t0 and computes its
+  patch descriptor (the costly part; parallel under `ConcurrencyTag`).
+  \throws NLPSS::Invalid_parameter on inconsistent parameters.
+  \throws NLPSS::Operation_cancelled if `callback` returned false.
+  */
+  Non_local_point_set_surface_3(std::shared_ptr<const PSS_sample_set_3> samples,
+                                const NLPSS::Parameters& prm = NLPSS::Parameters(),
+                                const Callback& callback = Callback())
+    : m(std::make_shared<State>(std::move(samples), prm))
+  {
+    m->build(callback);
+  }
+
+  /// Builds from a range with named parameters `point_map`, `normal_map`, `callback`.
+  template <class PointRange, class NamedParameters = parameters::Default_named_parameters>
+  Non_local_point_set_surface_3(const PointRange& points, const NLPSS::Parameters& prm,
+                                const NamedParameters& np = parameters::default_values())
+    : Non_local_point_set_surface_3(std::make_shared<const PSS_sample_set_3>(points, np), prm,
+                                    parameters::choose_parameter(parameters::get_parameter(np, internal_np::callback),
+                                                                 Callback()))
+  {}
+
+  // ---- access ---------------------------------------------------------------------
+  const PSS_sample_set_3& samples() const { return *m->samples; }
+  const std::shared_ptr<const PSS_sample_set_3>& sample_set() const { return m->samples; }
+  const NLPSS::Parameters& parameters() const { return m->prm; }
+  const LocalModel& coarse_surface() const { return m->coarse; }
+  const LocalModel& fine_surface() const { return m->fine; }
+  double t0() const { return m->coarse.scale(); }
+  double t1() const { return m->fine.scale(); }
+  double patch_size() const { return m->l; }
+  int patch_resolution() const { return m->n; }
+  /// The similarity h in use (given, or `h_factor * sqrt(2) * estimated_patch_noise()`).
+  double h() const { return m->h; }
+  /// Robust estimate of the noise of one patch value: 1.4826 median |f^t1(p_i)| (MAD of the
+  /// samples' residuals to S_t1) times the kernel's variance reduction sqrt(sum w^2)/sum w.
+  double estimated_patch_noise() const { return m->sigma_patch; }
+  /// Estimated noise of the samples (MAD of their residuals to S_t1, before averaging).
+  double estimated_sample_noise() const { return m->sigma_sample; }
+  /// m(p_i) of eq. (4).
+  double displacement(std::size_t i) const { return m->disp[i]; }
+  /// Pi^t0(p_i) and n^t0 there.
+  const Vector3& base_point(std::size_t i) const { return m->base[i]; }
+  const Vector3& base_normal(std::size_t i) const { return m->base_n[i]; }
+  /// The descriptor of sample i (P = (2n+1)^2 values, row-major in the rotated frame).
+  std::vector<float> descriptor(std::size_t i) const
+  {
+    std::vector<float> d(m->P);
+    for (int k = 0; k < m->P; ++k) d[k] = m->desc[std::size_t(k) * m->N + i];
+    return d;
+  }
+
+  // ---- the surface ----------------------------------------------------------------
+  /// f_NL(x) (eq. 11) and its terms.
+  NLPSS::NLPSS_evaluation evaluate_non_local(const Vector3& x) const
+  {
+    NLPSS::NLPSS_evaluation e;
+    const NLPSS::PSS_projection c = m->coarse.project(x);
+    e.flags = c.flags;
+    e.base_point = c.point;
+    e.normal = c.normal;
+    e.coarse_value = (x - c.point).dot(c.normal);
+    thread_local std::vector<float> d;
+    m->compute_descriptor(c.point, c.normal, d);
+    e.displacement = m->non_local_mean(d.data(), c.point, std::size_t(-1));
+    e.value = e.coarse_value - e.displacement;  // eq. (11)
+    return e;
+  }
+
+  /// Model of the local-surface interface: value f_NL(x) and normal n^t0.
+  NLPSS::PSS_evaluation evaluate(const Vector3& x) const
+  {
+    const NLPSS::NLPSS_evaluation e = evaluate_non_local(x);
+    NLPSS::PSS_evaluation r;
+    r.value = e.value;
+    r.normal = e.normal;
+    r.flags = e.flags;
+    return r;
+  }
+
+  /// Pi_NL(x) = Pi^t0(x) + m_NL(x) n^t0 (eq. 10).
+  NLPSS::PSS_projection project(const Vector3& x) const
+  {
+    const NLPSS::NLPSS_evaluation e = evaluate_non_local(x);
+    NLPSS::PSS_projection r;
+    r.point = e.base_point + e.displacement * e.normal;
+    r.normal = e.normal;
+    r.flags = e.flags;
+    r.iterations = 1;
+    return r;
+  }
+
+  /// Pi_NL(p_i) with the precomputed descriptor of sample i (equal to `project(point(i))`).
+  NLPSS::PSS_projection project_sample(std::size_t i) const
+  {
+    NLPSS::PSS_projection r;
+    const double mnl = m->non_local_mean(&m->desc[i], m->base[i], i);
+    r.point = m->base[i] + mnl * m->base_n[i];
+    r.normal = m->base_n[i];
+    r.flags = m->base_flags[i];
+    r.iterations = 1;
+    return r;
+  }
+  /// m_NL(p_i).
+  double non_local_displacement(std::size_t i) const { return m->non_local_mean(&m->desc[i], m->base[i], i); }
+  /// f_NL(p_i) = m(p_i) - m_NL(p_i): the outlier score of eq. (13) is its absolute value.
+  double value_at_sample(std::size_t i) const { return m->disp[i] - non_local_displacement(i); }
+
+  /// The normalised weights w~(p_i, p_j) of all samples j for sample i (paper Fig. 4).
+  std::vector<double> weights_of_sample(std::size_t i) const
+  {
+    std::vector<double> w;
+    m->weights(&m->desc[i], m->base[i], i, w);
+    double s = 0;
+    for (double x : w) s += x;
+    for (double& x : w) x /= s;
+    return w;
+  }
+
+  // ---- kernel-typed interface ---------------------------------------------------
+  FT operator()(const Point_3& p) const { return FT(evaluate(to_vector3(p)).value); }
+  Point_3 project(const Point_3& p) const { const Vector3 q = project(to_vector3(p)).point; return Point_3(q.x(), q.y(), q.z()); }
+  static Vector3 to_vector3(const Point_3& p)
+  { return Vector3(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())); }
+
+private:
+  struct State
+  {
+    std::shared_ptr<const PSS_sample_set_3> samples;
+    NLPSS::Parameters prm;
+    LocalModel coarse, fine;
+    int n = 2, P = 25;
+    std::size_t N = 0;
+    double l = 0, step = 0, h = 0, inv_h2 = 0, sigma_patch = 0, sigma_sample = 0;
+    double alpha = 0, alpha_radius = 0;
+    std::vector<Vector3> base, base_n;
+    std::vector<unsigned> base_flags;
+    std::vector<double> disp;    // m(p_i), eq. (4)
+    std::vector<double> value;   // the averaged value: m(p_i) or -M_i(0,0)
+    std::vector<float> desc;     // P x N, structure of arrays (vectorised distance loop)
+    std::vector<float> desc_norm;
+
+    static double resolve(const NLPSS::Length& L, const std::shared_ptr<const PSS_sample_set_3>& s)
+    { return L.resolve(s ? s->average_spacing() : 1); }
+    static const std::shared_ptr<const PSS_sample_set_3>& checked(const std::shared_ptr<const PSS_sample_set_3>& s, const NLPSS::Parameters& p)
+    {
+      if (!s) throw NLPSS::Invalid_parameter("null sample set");
+      p.validate(s->average_spacing());
+      return s;
+    }
+
+    State(std::shared_ptr<const PSS_sample_set_3> s, const NLPSS::Parameters& p)
+      : samples(std::move(s)), prm(p),
+        coarse(checked(samples, p), p.t0), fine(samples, p.t1)
+    {
+      const double sp = samples->average_spacing();
+      n = p.patch_resolution;
+      P = (2 * n + 1) * (2 * n + 1);
+      N = samples->size();
+      l = p.patch_size ? p.patch_size->resolve(sp) : coarse.scale() / 3;
+      step = l / (2 * n);
+      alpha = p.alpha;
+      alpha_radius = p.alpha_scale ? p.alpha_scale->resolve(sp) : coarse.scale();
+    }
+
+    // An arbitrary but deterministic tangent frame (u, v) at normal nn.
+    static void any_frame(const Vector3& nn, Vector3& u, Vector3& v)
+    {
+      const Vector3 a = std::abs(nn.x()) < 0.6 ? Vector3::UnitX() : (std::abs(nn.y()) < 0.6 ? Vector3::UnitY() : Vector3::UnitZ());
+      u = nn.cross(a).normalized();
+      v = nn.cross(u);
+    }
+
+    void sample_grid(const Vector3& c, const Vector3& u, const Vector3& v, float* out, std::size_t stride) const
+    {
+      int k = 0;
+      for (int i = -n; i <= n; ++i)
+        for (int j = -n; j <= n; ++j, ++k)
+          out[std::size_t(k) * stride] = float(fine.evaluate(c + step * (i * u + j * v)).value);  // eq. (6)
+    }
+
+    // Descriptor at base point c with coarse normal nn, written with the given stride.
+    void compute_descriptor(const Vector3& c, const Vector3& nn, float* out, std::size_t stride) const
+    {
+      Vector3 u, v;
+      any_frame(nn, u, v);
+      thread_local std::vector<float> tilde;
+      tilde.resize(P);
+      sample_grid(c, u, v, tilde.data(), 1);  // the arbitrarily oriented patch M~
+      const int w = 2 * n + 1;
+      auto M = [&](int i, int j) { return double(tilde[(i + n) * w + (j + n)]); };
+      const double s2 = double(n) * n;  // sigma_l = n grid steps (the paper's "3l" read in grid units)
+      double gu = 0, gv = 0;
+      for (int i = -n; i <= n; ++i)
+        for (int j = -n; j <= n; ++j) {
+          const double g = std::exp(-(i * i + j * j) / s2);
+          gu += i * g * M(i, j);  // eq. (7), axis along the ascending gradient of M~
+          gv += j * g * M(i, j);
+        }
+      double cu = gu, cv = gv;
+      if (prm.orientation == NLPSS::Orientation::structure_tensor) {
+        double txx = 0, txy = 0, tyy = 0;
+        for (int i = -n + 1; i <= n - 1; ++i)
+          for (int j = -n + 1; j <= n - 1; ++j) {
+            const double g = std::exp(-(i * i + j * j) / s2);
+            const double dx = 0.5 * (M(i + 1, j) - M(i - 1, j)), dy = 0.5 * (M(i, j + 1) - M(i, j - 1));
+            txx += g * dx * dx; txy += g * dx * dy; tyy += g * dy * dy;
+          }
+        const double phi = 0.5 * std::atan2(2 * txy, txx - tyy);
+        cu = std::cos(phi); cv = std::sin(phi);
+        if (cu * gu + cv * gv < 0) { cu = -cu; cv = -cv; }
+      }
+      const double len = std::sqrt(cu * cu + cv * cv);
+      if (!(len > 1e-300)) { cu = 1; cv = 0; } else { cu /= len; cv /= len; }
+      const Vector3 e1 = cu * u + cv * v, e2 = nn.cross(e1);
+      sample_grid(c, e1, e2, out, stride);  // the rotation-normalised patch M
+    }
+    void compute_descriptor(const Vector3& c, const Vector3& nn, std::vector<float>& d) const
+    {
+      d.resize(P);
+      compute_descriptor(c, nn, d.data(), 1);
+    }
+
+    void build(const Callback& cb)
+    {
+      base.resize(N); base_n.resize(N); base_flags.resize(N); disp.resize(N); value.resize(N);
+      desc.assign(std::size_t(P) * N, 0.f);
+      const PSS_sample_set_3& S = *samples;
+      const bool ok = NLPSS::internal::parallel_for<ConcurrencyTag>(
+          N,
+          [&](std::size_t i) {
+            const NLPSS::PSS_projection c = coarse.project(S.point(i));
+            base[i] = c.point;
+            base_n[i] = c.normal;
+            base_flags[i] = c.flags;
+            disp[i] = (S.point(i) - c.point).dot(c.normal);  // eq. (4)
+            compute_descriptor(c.point, c.normal, &desc[i], N);
+            const int centre = P / 2;
+            value[i] = prm.estimator == NLPSS::Estimator::displacement ? disp[i] : -double(desc[std::size_t(centre) * N + i]);
+          },
+          NLPSS::internal::sub_callback(cb, 0, 0.9));
+      if (!ok) throw NLPSS::Operation_cancelled();
+      estimate_noise();
+      h = prm.h ? *prm.h : prm.h_factor * std::sqrt(2.0) * sigma_patch;
+      if (!(h > 0)) h = 1e-6 * S.average_spacing();  // noise-free input: only identical patches match
+      inv_h2 = 1 / (h * h);
+      if (cb && !cb(1.0)) throw NLPSS::Operation_cancelled();
+    }
+
+    void estimate_noise()
+    {
+      const PSS_sample_set_3& S = *samples;
+      const std::size_t stride = (std::max<std::size_t>)(1, N / 4000);
+      std::vector<double> res;
+      double reduction = 0;
+      std::size_t count = 0;
+      std::vector<NLPSS::Neighbor> nb;
+      for (std::size_t i = 0; i < N; i += stride) {
+        res.push_back(std::abs(fine.evaluate(S.point(i)).value));
+        S.radius_search(S.point(i), fine.scale(), nb);
+        double sw = 0, sw2 = 0;
+        for (const auto& q : nb) {
+          const double w = NLPSS::internal::pss_weight(q.second / (fine.scale() * fine.scale()));
+          sw += w; sw2 += w * w;
+        }
+        if (sw > 0) { reduction += std::sqrt(sw2) / sw; ++count; }
+      }
+      std::nth_element(res.begin(), res.begin() + res.size() / 2, res.end());
+      sigma_sample = 1.4826 * res[res.size() / 2];
+      sigma_patch = sigma_sample * (count ? reduction / count : 1.0);
+    }
+
+    // Unnormalised weights of eq. (9) blended with alpha times the spatial kernel.
+    // Patch distances use the minimum over the 180-degree rotation when the orientation is
+    // the structure tensor's (whose sign is ambiguous).
+    void weights(const float* q, const Vector3& c, std::size_t q_stride_is_N, std::vector<double>& w) const
+    {
+      const bool soa = q_stride_is_N != std::size_t(-1);
+      thread_local std::vector<float> qd;
+      qd.resize(P);
+      for (int k = 0; k < P; ++k) qd[k] = soa ? q[std::size_t(k) * N] : q[k];
+      thread_local std::vector<float> d2, d2r;
+      d2.assign(N, 0.f);
+      const bool flip = prm.orientation == NLPSS::Orientation::structure_tensor;
+      for (int k = 0; k < P; ++k) {
+        const float a = qd[k];
+        const float* col = &desc[std::size_t(k) * N];
+        float* acc = d2.data();
+        for (std::size_t i = 0; i < N; ++i) { const float e = col[i] - a; acc[i] += e * e; }
+      }
+      if (flip) {
+        d2r.assign(N, 0.f);
+        for (int k = 0; k < P; ++k) {
+          const float a = qd[P - 1 - k];
+          const float* col = &desc[std::size_t(k) * N];
+          float* acc = d2r.data();
+          for (std::size_t i = 0; i < N; ++i) { const float e = col[i] - a; acc[i] += e * e; }
+        }
+        for (std::size_t i = 0; i < N; ++i) d2[i] = (std::min)(d2[i], d2r[i]);
+      }
+      w.resize(N);
+      const double scale = inv_h2 / double(P);  // eq. (8): d^2 = ||.||^2 / (2n+1)^2
+      for (std::size_t i = 0; i < N; ++i) {
+        const double e = double(d2[i]) * scale;
+        w[i] = e < 40 ? std::exp(-e) : 0.0;  // eq. (9)
+      }
+      if (alpha > 0) {
+        thread_local std::vector<NLPSS::Neighbor> nb;
+        samples->radius_search(c, alpha_radius, nb);
+        const double r2 = alpha_radius * alpha_radius;
+        thread_local std::vector<double> g;
+        g.resize(nb.size());
+        double sg = 0;
+        for (std::size_t k = 0; k < nb.size(); ++k) sg += (g[k] = NLPSS::internal::pss_weight(nb[k].second / r2));
+        // Normalised spatial kernel of total weight alpha (Z_t w_t of the paper is unnormalised,
+        // which would make alpha depend on the sampling density).
+        if (sg > 0)
+          for (std::size_t k = 0; k < nb.size(); ++k) w[nb[k].first] += alpha * g[k] / sg;
+      }
+    }
+
+    // m_NL at base point c with descriptor q (eq. 5 with the alpha blend).
+    double non_local_mean(const float* q, const Vector3& c, std::size_t self) const
+    {
+      thread_local std::vector<double> w;
+      weights(q, c, self, w);
+      double sw = 0, sv = 0;
+      for (std::size_t i = 0; i < N; ++i) { sw += w[i]; sv += w[i] * value[i]; }
+      return sw > 0 ? sv / sw : 0.0;
+    }
+  };
+
+  std::shared_ptr<State> m;
+};
+
+} // namespace CGAL
+
+#endif
