@@ -110,6 +110,8 @@ public:
   double t0() const { return m->coarse.scale(); }
   double t1() const { return m->fine.scale(); }
   double patch_size() const { return m->l; }
+  /// Radius around Pi^t0(x) without non-local weight (see `NLPSS::Parameters::exclusion_radius`).
+  double exclusion_radius() const { return m->exclusion; }
   int patch_resolution() const { return m->n; }
   /// The similarity h in use (given, or `h_factor * sqrt(2) * estimated_patch_noise()`).
   double h() const { return m->h; }
@@ -213,7 +215,7 @@ private:
     int n = 2, P = 25;
     std::size_t N = 0;
     double l = 0, step = 0, h = 0, inv_h2 = 0, sigma_patch = 0, sigma_sample = 0;
-    double alpha = 0, alpha_radius = 0;
+    double alpha = 0, alpha_radius = 0, exclusion = 0;
     std::vector<Vector3> base, base_n;
     std::vector<unsigned> base_flags;
     std::vector<double> disp;    // m(p_i), eq. (4)
@@ -242,6 +244,7 @@ private:
       step = l / (2 * n);
       alpha = p.alpha;
       alpha_radius = p.alpha_scale ? p.alpha_scale->resolve(sp) : coarse.scale();
+      exclusion = p.exclusion_radius ? p.exclusion_radius->resolve(sp) : fine.scale() + l / std::sqrt(2.0);
     }
 
     // An arbitrary but deterministic tangent frame (u, v) at normal nn.
@@ -252,41 +255,63 @@ private:
       v = nn.cross(u);
     }
 
-    void sample_grid(const Vector3& c, const Vector3& u, const Vector3& v, float* out, std::size_t stride) const
+    // Patch values on the grid of step `step` spanned by (u, v) at c (eq. 6), minus the
+    // coarse primitive `q0` fitted at c when relative_to_coarse.
+    void sample_grid(const Vector3& c, const Vector3& u, const Vector3& v, const NLPSS::internal::Algebraic_sphere* q0,
+                     float* out, std::size_t stride) const
     {
       int k = 0;
       for (int i = -n; i <= n; ++i)
-        for (int j = -n; j <= n; ++j, ++k)
-          out[std::size_t(k) * stride] = float(fine.evaluate(c + step * (i * u + j * v)).value);  // eq. (6)
+        for (int j = -n; j <= n; ++j, ++k) {
+          const Vector3 x = c + step * (i * u + j * v);
+          double val = fine.evaluate(x).value;  // eq. (6)
+          if (q0) val -= q0->distance(x);
+          out[std::size_t(k) * stride] = float(val);
+        }
     }
 
     // Descriptor at base point c with coarse normal nn, written with the given stride.
     void compute_descriptor(const Vector3& c, const Vector3& nn, float* out, std::size_t stride) const
     {
+      NLPSS::internal::Algebraic_sphere q0;
+      unsigned fl = 0;
+      if (prm.relative_to_coarse) q0 = coarse.primitive(c, fl);
+      const NLPSS::internal::Algebraic_sphere* q0p = prm.relative_to_coarse ? &q0 : nullptr;
       Vector3 u, v;
       any_frame(nn, u, v);
-      thread_local std::vector<float> tilde;
-      tilde.resize(P);
-      sample_grid(c, u, v, tilde.data(), 1);  // the arbitrarily oriented patch M~
-      const int w = 2 * n + 1;
-      auto M = [&](int i, int j) { return double(tilde[(i + n) * w + (j + n)]); };
-      const double s2 = double(n) * n;  // sigma_l = n grid steps (the paper's "3l" read in grid units)
-      double gu = 0, gv = 0;
-      for (int i = -n; i <= n; ++i)
-        for (int j = -n; j <= n; ++j) {
-          const double g = std::exp(-(i * i + j * j) / s2);
-          gu += i * g * M(i, j);  // eq. (7), axis along the ascending gradient of M~
-          gv += j * g * M(i, j);
-        }
-      double cu = gu, cv = gv;
-      if (prm.orientation == NLPSS::Orientation::structure_tensor) {
-        double txx = 0, txy = 0, tyy = 0;
-        for (int i = -n + 1; i <= n - 1; ++i)
-          for (int j = -n + 1; j <= n - 1; ++j) {
+      double cu = 1, cv = 0;
+      if (prm.orientation == NLPSS::Orientation::gradient) {
+        // eq. (7): Gaussian-weighted gradient of the arbitrarily oriented patch M~.
+        thread_local std::vector<float> tilde;
+        tilde.resize(P);
+        sample_grid(c, u, v, q0p, tilde.data(), 1);
+        const int w = 2 * n + 1;
+        const double s2 = double(n) * n;  // sigma_l = n grid steps (the paper's "3l" read in grid units)
+        double gu = 0, gv = 0;
+        for (int i = -n; i <= n; ++i)
+          for (int j = -n; j <= n; ++j) {
             const double g = std::exp(-(i * i + j * j) / s2);
-            const double dx = 0.5 * (M(i + 1, j) - M(i - 1, j)), dy = 0.5 * (M(i, j + 1) - M(i, j - 1));
-            txx += g * dx * dx; txy += g * dx * dy; tyy += g * dy * dy;
+            gu += i * g * tilde[(i + n) * w + (j + n)];  // axis along the ascending gradient of M~
+            gv += j * g * tilde[(i + n) * w + (j + n)];
           }
+        cu = gu; cv = gv;
+      } else {
+        // Structure tensor of the fine normals' tangential parts (minus the gradient of the
+        // height field) over the patch, Gaussian weighted: exactly rotation equivariant, as it
+        // uses the samples, not a resampling in an arbitrary frame.
+        thread_local std::vector<NLPSS::Neighbor> nb;
+        const double R = 0.5 * l * std::sqrt(2.0);
+        samples->radius_search(c, R, nb);
+        const double inv = 1 / (0.25 * l * l);
+        double txx = 0, txy = 0, tyy = 0, gu = 0, gv = 0;
+        for (const auto& q : nb) {
+          const Vector3& ni = samples->normal(q.first);
+          Vector3 t = ni - ni.dot(nn) * nn;
+          if (q0p) t -= q0.normal(samples->point(q.first)) - q0.normal(samples->point(q.first)).dot(nn) * nn;
+          const double g = std::exp(-q.second * inv);
+          const double a = -t.dot(u), b = -t.dot(v);  // height gradient
+          txx += g * a * a; txy += g * a * b; tyy += g * b * b; gu += g * a; gv += g * b;
+        }
         const double phi = 0.5 * std::atan2(2 * txy, txx - tyy);
         cu = std::cos(phi); cv = std::sin(phi);
         if (cu * gu + cv * gv < 0) { cu = -cu; cv = -cv; }
@@ -294,7 +319,7 @@ private:
       const double len = std::sqrt(cu * cu + cv * cv);
       if (!(len > 1e-300)) { cu = 1; cv = 0; } else { cu /= len; cv /= len; }
       const Vector3 e1 = cu * u + cv * v, e2 = nn.cross(e1);
-      sample_grid(c, e1, e2, out, stride);  // the rotation-normalised patch M
+      sample_grid(c, e1, e2, q0p, out, stride);  // the rotation-normalised patch M
     }
     void compute_descriptor(const Vector3& c, const Vector3& nn, std::vector<float>& d) const
     {
@@ -384,6 +409,11 @@ private:
       for (std::size_t i = 0; i < N; ++i) {
         const double e = double(d2[i]) * scale;
         w[i] = e < 40 ? std::exp(-e) : 0.0;  // eq. (9)
+      }
+      if (exclusion > 0) {
+        thread_local std::vector<NLPSS::Neighbor> near;
+        samples->radius_search(c, exclusion, near);
+        for (const auto& p : near) w[p.first] = 0;
       }
       if (alpha > 0) {
         thread_local std::vector<NLPSS::Neighbor> nb;

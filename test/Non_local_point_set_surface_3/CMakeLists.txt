@@ -19,3 +19,4 @@ function(nlpss_test name)
 endfunction()
 
 nlpss_test(test_local_models test_local_models.cpp)
+nlpss_test(test_nlpss test_nlpss.cpp)

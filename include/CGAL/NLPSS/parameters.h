@@ -31,7 +31,8 @@ enum class Estimator {
   /// The paper's eq. (5): the raw displacement m(p_i) = f^t0(p_i) of eq. (4).
   displacement,
   /// The fine-scale displacement at the patch centre, -M_i(0, 0) = -f^t1(Pi^t0(p_i)): the
-  /// value that the patch descriptor actually describes (see the user manual's study).
+  /// value that the patch descriptor actually describes. Measured worse than `displacement` on
+  /// every test shape (see the user manual), kept for the study.
   patch_centre
 };
 
@@ -60,7 +61,19 @@ struct Parameters
   /// Scale of the spatial fallback kernel; default t0.
   std::optional<Length> alpha_scale;
   Orientation orientation = Orientation::structure_tensor;
-  Estimator estimator = Estimator::patch_centre;
+  Estimator estimator = Estimator::displacement;
+  /// Patch values relative to the coarse surface: M(i, j) = f^t1(x_ij) - f^t0(x_ij), with
+  /// f^t0 the coarse primitive fitted at Pi^t0(x). The paper's eq. (6) samples f^t1 alone
+  /// on the tangent plane, which adds the curvature of S_t0 to every patch (at l = t0/3 it
+  /// is of the order of the noise) and makes patches of one relief on differently curved
+  /// parts dissimilar; the paper's text describes M as "the increment with respect to the
+  /// coarse surface", which is what this computes. Default true.
+  bool relative_to_coarse = true;
+  /// Samples closer than this to Pi^t0(x) get no non-local weight (only the spatial alpha
+  /// term). Their patches share samples of S_t1 with the patch of x, hence its noise, so they
+  /// look similar because of the noise and reproduce it (measured on a smooth blob). Default:
+  /// t1 + l / sqrt(2), the distance beyond which two patches share no sample; 0 disables it.
+  std::optional<Length> exclusion_radius;
 
   /// The paper's formulation: eq. (5) on raw displacements, gradient orientation (eq. 7).
   static Parameters paper()
@@ -68,6 +81,8 @@ struct Parameters
     Parameters p;
     p.orientation = Orientation::gradient;
     p.estimator = Estimator::displacement;
+    p.relative_to_coarse = false;
+    p.exclusion_radius = Length::absolute(0);
     return p;
   }
 
@@ -86,6 +101,8 @@ struct Parameters
     if (!(h_factor > 0) || !std::isfinite(h_factor)) throw Invalid_parameter("h_factor must be finite and positive");
     if (!(alpha >= 0) || !std::isfinite(alpha)) throw Invalid_parameter("alpha must be finite and non-negative");
     if (alpha_scale) alpha_scale->check_positive("alpha_scale");
+    if (exclusion_radius && (!(exclusion_radius->value >= 0) || !std::isfinite(exclusion_radius->value)))
+      throw Invalid_parameter("exclusion_radius must be finite and >= 0");
   }
 };
 

@@ -1,0 +1,259 @@
+// Copyright (c) 2026 The NLPSS package authors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef CGAL_NLPSS_POINT_SET_PROCESSING_H
+#define CGAL_NLPSS_POINT_SET_PROCESSING_H
+
+// The applications of paper section IV as CGAL-style free functions: filtering (IV.D),
+// detail enhancement (eq. 12) and outlier detection (eq. 13). Each comes in two forms: one
+// builds the APSS-based operator from the points, one takes an operator already built over
+// exactly these points (any local model), so that its precomputation is reused.
+
+#include <CGAL/Non_local_point_set_surface_3.h>
+#include <CGAL/Named_function_parameters.h>
+#include <CGAL/boost/graph/named_params_helper.h>
+
+#include <algorithm>
+#include <numeric>
+#include <type_traits>
+#include <vector>
+
+namespace CGAL {
+namespace NLPSS {
+namespace internal {
+
+template <class PointRange, class NP>
+struct Range_access
+{
+  using NP_helper = Point_set_processing_3_np_helper<PointRange, NP>;
+  using Point_map = typename NP_helper::Point_map;
+  using Point = typename boost::property_traits<Point_map>::value_type;
+  using Geom_traits = typename NP_helper::Geom_traits;
+  using Vector = typename Geom_traits::Vector_3;
+};
+
+template <class Surface, class PointRange>
+void check_built_over(const Surface& s, const PointRange& points)
+{
+  if (std::size_t(std::distance(points.begin(), points.end())) != s.samples().size())
+    throw Invalid_parameter("the operator was not built over these points (sizes differ)");
+}
+
+template <class NP>
+Callback get_callback(const NP& np)
+{
+  return parameters::choose_parameter(parameters::get_parameter(np, internal_np::callback), Callback());
+}
+
+// Writes out positions and normals for every point; shared by filtering and enhancement.
+template <class PointRange, class NP>
+void write_back(PointRange& points, const NP& np, const std::vector<Vector3>& pos, const std::vector<Vector3>& nor)
+{
+  using A = Range_access<PointRange, NP>;
+  auto point_map = A::NP_helper::get_point_map(points, np);
+  auto normal_map = A::NP_helper::get_normal_map(points, np);
+  std::size_t i = 0;
+  for (auto it = points.begin(); it != points.end(); ++it, ++i) {
+    put(point_map, *it, typename A::Point(pos[i].x(), pos[i].y(), pos[i].z()));
+    if constexpr (A::NP_helper::has_normal_map())
+      put(normal_map, *it, typename A::Vector(nor[i].x(), nor[i].y(), nor[i].z()));
+  }
+}
+
+// Pi^t0(p_i) + beta_i m_NL(p_i) n^t0 for every sample (beta = 1 is filtering).
+template <class ConcurrencyTag, class Surface, class Beta>
+bool displaced_samples(const Surface& s, const Beta& beta, std::vector<Vector3>& pos, std::vector<Vector3>& nor,
+                       const Callback& cb)
+{
+  const std::size_t N = s.samples().size();
+  pos.resize(N);
+  nor.resize(N);
+  return parallel_for<ConcurrencyTag>(
+      N,
+      [&](std::size_t i) {
+        const double mnl = s.non_local_displacement(i);
+        pos[i] = s.base_point(i) + beta(i) * mnl * s.base_normal(i);  // eq. (10) / eq. (12)
+        nor[i] = s.base_normal(i);
+      },
+      cb);
+}
+
+template <class ConcurrencyTag, class GT, class PointRange, class NP>
+Non_local_point_set_surface_3<GT, APSS_surface_3<GT>, ConcurrencyTag>
+build_operator(const PointRange& points, const Parameters& prm, const NP& np, const Callback& cb)
+{
+  return Non_local_point_set_surface_3<GT, APSS_surface_3<GT>, ConcurrencyTag>(
+      std::make_shared<const PSS_sample_set_3>(points, np), prm, cb);
+}
+
+} // namespace internal
+} // namespace NLPSS
+
+/*!
+\ingroup PkgNLPSSAlgorithms
+\brief Filtering: replaces every sample by its NLPSS projection Pi_NL(p_i) (eq. 10) and its
+normal by n^t0 there, with an operator already built over exactly these points.
+Keeps the number and the order of the points. Returns false if the `callback` cancelled;
+the points are then unchanged.
+*/
+template <class ConcurrencyTag, class PointRange, class GT, class LM, class CT,
+          class NamedParameters = parameters::Default_named_parameters>
+bool nlpss_smooth_point_set(PointRange& points, const Non_local_point_set_surface_3<GT, LM, CT>& nlpss,
+                            const NamedParameters& np = parameters::default_values())
+{
+  NLPSS::internal::check_built_over(nlpss, points);
+  std::vector<NLPSS::Vector3> pos, nor;
+  if (!NLPSS::internal::displaced_samples<ConcurrencyTag>(nlpss, [](std::size_t) { return 1.0; }, pos, nor,
+                                                          NLPSS::internal::get_callback(np)))
+    return false;
+  NLPSS::internal::write_back(points, np, pos, nor);
+  return true;
+}
+
+/*!
+\ingroup PkgNLPSSAlgorithms
+\brief Filtering with the APSS-based NLPSS built from `points` with parameters `prm`.
+\param np `point_map`, `normal_map` (required), `callback` (progress in [0, 1], false cancels).
+\throws NLPSS::Invalid_point_set, NLPSS::Invalid_parameter on bad input.
+*/
+template <class ConcurrencyTag, class PointRange, class NamedParameters = parameters::Default_named_parameters>
+bool nlpss_smooth_point_set(PointRange& points, const NLPSS::Parameters& prm,
+                            const NamedParameters& np = parameters::default_values())
+{
+  using GT = typename NLPSS::internal::Range_access<PointRange, NamedParameters>::Geom_traits;
+  const auto cb = NLPSS::internal::get_callback(np);
+  try {
+    const auto s = NLPSS::internal::build_operator<ConcurrencyTag, GT>(points, prm, np, NLPSS::internal::sub_callback(cb, 0, 0.5));
+    std::vector<NLPSS::Vector3> pos, nor;
+    if (!NLPSS::internal::displaced_samples<ConcurrencyTag>(s, [](std::size_t) { return 1.0; }, pos, nor,
+                                                            NLPSS::internal::sub_callback(cb, 0.5, 1)))
+      return false;
+    NLPSS::internal::write_back(points, np, pos, nor);
+  } catch (const NLPSS::Operation_cancelled&) {
+    return false;
+  }
+  return true;
+}
+
+/*!
+\ingroup PkgNLPSSAlgorithms
+\brief Detail enhancement (eq. 12): p_i becomes Pi^t0(p_i) + beta m_NL(p_i) n^t0. `beta` is a
+number or a readable property map from the range's value type to a number: beta > 1
+enhances, 0 to 1 smooths towards S_t0 (0 gives S_t0, 1 is filtering), negative reverses.
+*/
+template <class ConcurrencyTag, class PointRange, class GT, class LM, class CT, class Beta,
+          class NamedParameters = parameters::Default_named_parameters>
+bool nlpss_enhance_point_set(PointRange& points, const Non_local_point_set_surface_3<GT, LM, CT>& nlpss,
+                             const Beta& beta, const NamedParameters& np = parameters::default_values())
+{
+  NLPSS::internal::check_built_over(nlpss, points);
+  std::vector<double> b;
+  if constexpr (std::is_arithmetic<Beta>::value) {
+    b.assign(nlpss.samples().size(), double(beta));
+  } else {
+    for (const auto& v : points) b.push_back(double(get(beta, v)));
+  }
+  for (double x : b)
+    if (!std::isfinite(x)) throw NLPSS::Invalid_parameter("beta must be finite");
+  std::vector<NLPSS::Vector3> pos, nor;
+  if (!NLPSS::internal::displaced_samples<ConcurrencyTag>(nlpss, [&](std::size_t i) { return b[i]; }, pos, nor,
+                                                          NLPSS::internal::get_callback(np)))
+    return false;
+  NLPSS::internal::write_back(points, np, pos, nor);
+  return true;
+}
+
+/// \ingroup PkgNLPSSAlgorithms
+/// Detail enhancement with the APSS-based NLPSS built from `points`.
+template <class ConcurrencyTag, class PointRange, class Beta, class NamedParameters = parameters::Default_named_parameters>
+bool nlpss_enhance_point_set(PointRange& points, const NLPSS::Parameters& prm, const Beta& beta,
+                             const NamedParameters& np = parameters::default_values())
+{
+  using GT = typename NLPSS::internal::Range_access<PointRange, NamedParameters>::Geom_traits;
+  const auto cb = NLPSS::internal::get_callback(np);
+  try {
+    const auto s = NLPSS::internal::build_operator<ConcurrencyTag, GT>(points, prm, np, NLPSS::internal::sub_callback(cb, 0, 0.5));
+    return nlpss_enhance_point_set<ConcurrencyTag>(points, s, beta, np.callback(NLPSS::internal::sub_callback(cb, 0.5, 1)));
+  } catch (const NLPSS::Operation_cancelled&) {
+    return false;
+  }
+}
+
+/*!
+\ingroup PkgNLPSSAlgorithms
+\brief Outlier scores (eq. 13): |f_NL(p_i)| = |m(p_i) - m_NL(p_i)| for every sample, in the
+order of the range. Samples far from any similar, well represented structure score high.
+Returns an empty vector if the `callback` cancelled.
+*/
+template <class ConcurrencyTag, class GT, class LM, class CT>
+std::vector<double> nlpss_outlier_scores(const Non_local_point_set_surface_3<GT, LM, CT>& nlpss,
+                                         const NLPSS::internal::Callback& cb = NLPSS::internal::Callback())
+{
+  std::vector<double> score(nlpss.samples().size());
+  if (!NLPSS::internal::parallel_for<ConcurrencyTag>(
+          score.size(), [&](std::size_t i) { score[i] = std::abs(nlpss.value_at_sample(i)); }, cb))
+    return std::vector<double>();
+  return score;
+}
+
+/*!
+\ingroup PkgNLPSSAlgorithms
+\brief Removes outliers in the manner of `CGAL::remove_outliers()`: the points with the
+largest scores (eq. 13) are moved to the end of the range (the kept points keep their relative
+order) and the iterator past the kept points is returned.
+
+Named parameters (CGAL's own): `threshold_percent` (at most this percentage of the points is
+removed, default 10), `threshold_distance` (only points whose score exceeds this f_max are
+removed, default 0); give `threshold_percent(100)` and `threshold_distance(fmax)` for a pure
+threshold. `callback` as usual; on cancellation nothing is moved and `points.end()` is returned.
+*/
+template <class ConcurrencyTag, class PointRange, class GT, class LM, class CT,
+          class NamedParameters = parameters::Default_named_parameters>
+typename PointRange::iterator nlpss_remove_outliers(PointRange& points, const Non_local_point_set_surface_3<GT, LM, CT>& nlpss,
+                                                    const NamedParameters& np = parameters::default_values())
+{
+  NLPSS::internal::check_built_over(nlpss, points);
+  const double percent = parameters::choose_parameter(parameters::get_parameter(np, internal_np::threshold_percent), 10.0);
+  const double fmax = parameters::choose_parameter(parameters::get_parameter(np, internal_np::threshold_distance), 0.0);
+  if (!(percent >= 0 && percent <= 100)) throw NLPSS::Invalid_parameter("threshold_percent must be in [0, 100]");
+  if (!(fmax >= 0) || !std::isfinite(fmax)) throw NLPSS::Invalid_parameter("threshold_distance must be finite and >= 0");
+  const std::vector<double> score = nlpss_outlier_scores<ConcurrencyTag>(nlpss, NLPSS::internal::get_callback(np));
+  if (score.empty()) return points.end();
+  const std::size_t N = score.size();
+  std::vector<std::size_t> order(N);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return score[a] > score[b]; });
+  const std::size_t max_removed = std::size_t(std::floor(percent / 100.0 * N));
+  std::vector<char> removed(N, 0);
+  for (std::size_t k = 0; k < max_removed && score[order[k]] > fmax; ++k) removed[order[k]] = 1;
+  // Kept points first in their order, then the removed ones (also in order).
+  using Value = typename std::iterator_traits<typename PointRange::iterator>::value_type;
+  std::vector<Value> copy(points.begin(), points.end());
+  auto out = points.begin();
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < N; ++k)
+    if (!removed[k]) { *out = copy[k]; ++out; ++kept; }
+  for (std::size_t k = 0; k < N; ++k)
+    if (removed[k]) { *out = copy[k]; ++out; }
+  auto it = points.begin();
+  std::advance(it, kept);
+  return it;
+}
+
+/// \ingroup PkgNLPSSAlgorithms
+/// Outlier removal with the APSS-based NLPSS built from `points`.
+template <class ConcurrencyTag, class PointRange, class NamedParameters = parameters::Default_named_parameters>
+typename PointRange::iterator nlpss_remove_outliers(PointRange& points, const NLPSS::Parameters& prm,
+                                                    const NamedParameters& np = parameters::default_values())
+{
+  using GT = typename NLPSS::internal::Range_access<PointRange, NamedParameters>::Geom_traits;
+  try {
+    const auto s = NLPSS::internal::build_operator<ConcurrencyTag, GT>(points, prm, np, NLPSS::internal::get_callback(np));
+    return nlpss_remove_outliers<ConcurrencyTag>(points, s, np);
+  } catch (const NLPSS::Operation_cancelled&) {
+    return points.end();
+  }
+}
+
+} // namespace CGAL
+
+#endif

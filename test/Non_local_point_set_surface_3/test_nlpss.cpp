@@ -1,0 +1,285 @@
+// Copyright (c) 2026 The NLPSS package authors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// Tests of the non-local operator and its applications against ground truth.
+#include <CGAL/Non_local_point_set_surface_3.h>
+#include <CGAL/nlpss_point_set_processing.h>
+#include <CGAL/point_set_surface_projection.h>
+#include <CGAL/SPSS_surface_3.h>
+
+#include <gtest/gtest.h>
+#include <nlpss_test_shapes.h>
+
+#include <cstdio>
+
+using namespace nlpss_test;
+using CGAL::NLPSS::Length;
+using CGAL::NLPSS::Parameters;
+using CGAL::NLPSS::Vector3;
+using Samples = std::shared_ptr<const CGAL::PSS_sample_set_3>;
+using NLPSS = CGAL::Non_local_point_set_surface_3<K>;
+using NLPSS_seq = CGAL::Non_local_point_set_surface_3<K, CGAL::APSS_surface_3<K>, CGAL::Sequential_tag>;
+
+namespace {
+Samples make_samples(const Point_list& pts) { return std::make_shared<const CGAL::PSS_sample_set_3>(pts, np()); }
+
+std::vector<Vector3> filtered(const NLPSS& s)
+{
+  std::vector<Vector3> out(s.samples().size());
+  CGAL::NLPSS::internal::parallel_for<CGAL::Parallel_tag>(out.size(), [&](std::size_t i) { out[i] = s.project_sample(i).point; });
+  return out;
+}
+Point_list as_points(const Point_list& base, const std::vector<Vector3>& v)
+{
+  Point_list p = base;
+  for (std::size_t i = 0; i < v.size(); ++i) p[i].first = Point(v[i].x(), v[i].y(), v[i].z());
+  return p;
+}
+double best_apss_rms(const Samples& s, const Point_list& pts, const Ground_truth& gt, double& best_t)
+{
+  double best = 1e300;
+  for (double t : {2, 3, 4, 6, 8, 10, 15}) {
+    Point_list p = pts;
+    CGAL::project_onto_point_set_surface<CGAL::Parallel_tag>(p, CGAL::APSS_surface_3<K>(s, Length::spacings(t)), np());
+    const double e = gt.errors(p).rms;
+    if (e < best) { best = e; best_t = t; }
+  }
+  return best;
+}
+} // namespace
+
+TEST(NLPSS, NoiseFreePlaneGivesZero)
+{
+  Point_list pts;
+  Rng rng(5);
+  for (int i = 0; i < 3000; ++i) pts.emplace_back(Point(2 * rng.uniform(), 2 * rng.uniform(), 0.25), Vector(0, 0, 1));
+  NLPSS s(make_samples(pts), Parameters());
+  for (int i = 0; i < 50; ++i) {
+    const Vector3 x(0.5 + rng.uniform(), 0.5 + rng.uniform(), 0.25 + 0.1 * (rng.uniform() - 0.5));
+    EXPECT_NEAR(s.evaluate(x).value, x.z() - 0.25, 1e-9);
+    EXPECT_NEAR(s.project(x).point.z(), 0.25, 1e-9);
+  }
+}
+
+TEST(NLPSS, HugeAlphaGivesTheSpatialMeanOfDisplacements)
+{
+  const Mesh mesh = make_shape("sphere");
+  const Point_list pts = sample(mesh, 4000, 0.005 * bbox_diagonal(mesh), 3);
+  Parameters prm = Parameters::paper();  // averages the raw displacements m(p_i)
+  prm.alpha = 1e12;
+  const auto samples = make_samples(pts);
+  NLPSS s(samples, prm);
+  const double r = s.t0(), r2 = r * r;
+  for (std::size_t i = 0; i < samples->size(); i += 401) {
+    std::vector<CGAL::NLPSS::Neighbor> nb;
+    samples->radius_search(s.base_point(i), r, nb);
+    double sw = 0, sv = 0;
+    for (const auto& q : nb) {
+      const double w = CGAL::NLPSS::internal::pss_weight(q.second / r2);
+      sw += w; sv += w * s.displacement(q.first);
+    }
+    EXPECT_NEAR(s.non_local_displacement(i), sv / sw, 1e-9 * r);
+  }
+}
+
+TEST(NLPSS, InvariantUnderSimilarityAndDescriptorsOfRotatedCopyMatch)
+{
+  const Mesh mesh = make_shape("bumpy_sphere");
+  const Point_list pts = sample(mesh, 6000, 0.003 * bbox_diagonal(mesh), 4);
+  const auto samples = make_samples(pts);
+  const double scale = 12.5;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(1.1, Vector3(-1, 2, 0.5).normalized()).toRotationMatrix();
+  const Vector3 tr(-50, 7, 300);
+  std::vector<Vector3> P, N;
+  for (std::size_t i = 0; i < samples->size(); ++i) {
+    P.push_back(scale * (R * samples->point(i)) + tr);
+    N.push_back(R * samples->normal(i));
+  }
+  NLPSS a(samples, Parameters());
+  NLPSS b(std::make_shared<const CGAL::PSS_sample_set_3>(P, N), Parameters());
+  EXPECT_NEAR(b.h(), scale * a.h(), 1e-6 * b.h());
+  double desc_err = 0, desc_scale = 0, pos_err = 0;
+  for (std::size_t i = 0; i < samples->size(); i += 13) {
+    const auto da = a.descriptor(i), db = b.descriptor(i);
+    for (std::size_t k = 0; k < da.size(); ++k) {
+      desc_err = (std::max)(desc_err, double(std::abs(scale * da[k] - db[k])));
+      desc_scale = (std::max)(desc_scale, double(std::abs(db[k])));
+    }
+    const Vector3 pa = a.project_sample(i).point, pb = b.project_sample(i).point;
+    pos_err = (std::max)(pos_err, (scale * (R * pa) + tr - pb).norm() / b.samples().average_spacing());
+  }
+  std::printf("rotated copy: max descriptor difference %.3g (of max |value| %.3g), max position difference %.3g s\n",
+              desc_err, desc_scale, pos_err);
+  EXPECT_LT(desc_err, 1e-4 * desc_scale);
+  EXPECT_LT(pos_err, 1e-4);
+}
+
+TEST(NLPSS, ProjectionIsIdempotentAndMatchesSamplePath)
+{
+  const Mesh mesh = make_shape("torus");
+  const Point_list pts = sample(mesh, 4000, 0.005 * bbox_diagonal(mesh), 8);
+  NLPSS s(make_samples(pts), Parameters());
+  for (std::size_t i = 0; i < 4000; i += 397) {
+    const auto a = s.project_sample(i);
+    const auto b = s.project(s.samples().point(i));
+    EXPECT_LT((a.point - b.point).norm(), 1e-6 * s.samples().average_spacing());
+    const auto c = s.project(b.point);
+    EXPECT_LT((c.point - b.point).norm(), 1e-3 * s.samples().average_spacing());
+  }
+}
+
+TEST(NLPSS, SequentialEqualsParallelBitForBit)
+{
+  const Mesh mesh = make_shape("ridged_torus");
+  const Point_list pts = sample(mesh, 4000, 0.005 * bbox_diagonal(mesh), 9);
+  const auto samples = make_samples(pts);
+  NLPSS par(samples, Parameters());
+  NLPSS_seq seq(samples, Parameters());
+  NLPSS again(samples, Parameters());
+  ASSERT_EQ(par.h(), seq.h());
+  for (std::size_t i = 0; i < samples->size(); ++i) {
+    ASSERT_EQ(par.base_point(i), seq.base_point(i));
+    ASSERT_EQ(par.descriptor(i), seq.descriptor(i));
+  }
+  const auto a = filtered(par), b = filtered(again);
+  for (std::size_t i = 0; i < a.size(); i += 7) ASSERT_EQ(a[i], b[i]);
+  Point_list p1 = pts, p2 = pts;
+  CGAL::nlpss_smooth_point_set<CGAL::Sequential_tag>(p1, Parameters(), np());
+  CGAL::nlpss_smooth_point_set<CGAL::Parallel_tag>(p2, Parameters(), np());
+  for (std::size_t i = 0; i < p1.size(); ++i) ASSERT_EQ(p1[i], p2[i]);
+}
+
+TEST(NLPSS, EnhancementBetaOneIsFilteringBetaZeroIsCoarse)
+{
+  const Mesh mesh = make_shape("bumpy_sphere");
+  const Point_list pts = sample(mesh, 4000, 0.004 * bbox_diagonal(mesh), 10);
+  NLPSS s(make_samples(pts), Parameters());
+  Point_list f = pts, e1 = pts, e0 = pts, e2 = pts;
+  ASSERT_TRUE(CGAL::nlpss_smooth_point_set<CGAL::Parallel_tag>(f, s, np()));
+  ASSERT_TRUE(CGAL::nlpss_enhance_point_set<CGAL::Parallel_tag>(e1, s, 1.0, np()));
+  ASSERT_TRUE(CGAL::nlpss_enhance_point_set<CGAL::Parallel_tag>(e0, s, 0.0, np()));
+  ASSERT_TRUE(CGAL::nlpss_enhance_point_set<CGAL::Parallel_tag>(e2, s, 2.0, np()));
+  double spread0 = 0, spread2 = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    ASSERT_EQ(f[i], e1[i]);
+    const Vector3 b = s.base_point(i);
+    EXPECT_LT((Vector3(e0[i].first.x(), e0[i].first.y(), e0[i].first.z()) - b).norm(), 1e-12);
+    spread0 += (Vector3(f[i].first.x(), f[i].first.y(), f[i].first.z()) - b).squaredNorm();
+    spread2 += (Vector3(e2[i].first.x(), e2[i].first.y(), e2[i].first.z()) - b).squaredNorm();
+  }
+  EXPECT_NEAR(spread2, 4 * spread0, 1e-9 * spread2);
+  EXPECT_THROW(CGAL::nlpss_enhance_point_set<CGAL::Parallel_tag>(e2, s, std::nan(""), np()), CGAL::NLPSS::Invalid_parameter);
+}
+
+TEST(NLPSS, OutlierScoresFindInjectedOutliers)
+{
+  const Mesh mesh = make_shape("bumpy_sphere");
+  Point_list pts = sample(mesh, 6000, 0.003 * bbox_diagonal(mesh), 12);
+  Rng rng(13);
+  const std::size_t n_out = 60;
+  std::vector<char> truth(pts.size(), 0);
+  for (std::size_t k = 0; k < n_out; ++k) {
+    const std::size_t i = std::size_t(rng.uniform() * pts.size());
+    if (truth[i]) continue;
+    truth[i] = 1;
+    const Vector d = pts[i].first - CGAL::ORIGIN;
+    const double off = (0.05 + 0.1 * rng.uniform()) * (rng.uniform() < 0.5 ? -1 : 1);
+    pts[i].first = pts[i].first + off * d / std::sqrt(d.squared_length());
+  }
+  std::size_t injected = 0;
+  for (char c : truth) injected += c;
+  NLPSS s(make_samples(pts), Parameters());
+  const auto score = CGAL::nlpss_outlier_scores<CGAL::Parallel_tag>(s);
+  // Flag the injected fraction with the largest scores.
+  std::vector<std::size_t> order(score.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return score[a] > score[b]; });
+  std::size_t tp = 0;
+  for (std::size_t k = 0; k < injected; ++k) tp += truth[order[k]];
+  const double precision = double(tp) / injected, recall = precision;
+  std::printf("outliers: %zu injected, precision %.3f recall %.3f\n", injected, precision, recall);
+  EXPECT_GE(precision, 0.95);
+  // Removal keeps the order of the kept samples.
+  Point_list q = pts;
+  auto it = CGAL::nlpss_remove_outliers<CGAL::Parallel_tag>(q, s, np().threshold_percent(100.0 * injected / pts.size()));
+  const std::size_t kept = std::distance(q.begin(), it);
+  EXPECT_EQ(kept, pts.size() - std::size_t(std::floor(100.0 * injected / pts.size() / 100.0 * pts.size())));
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < pts.size() && j < kept; ++i)
+    if (q[j] == pts[i]) ++j;
+  EXPECT_EQ(j, kept);
+}
+
+TEST(NLPSS, RejectsBadParameters)
+{
+  const Point_list pts = sample(make_shape("sphere"), 500, 0.0, 1, Normals::exact);
+  const auto s = make_samples(pts);
+  using CGAL::NLPSS::Invalid_parameter;
+  Parameters p;
+  p.t1 = Length::spacings(20);
+  EXPECT_THROW(NLPSS(s, p), Invalid_parameter);
+  p = Parameters(); p.h = 0.0;
+  EXPECT_THROW(NLPSS(s, p), Invalid_parameter);
+  p = Parameters(); p.h = -1.0;
+  EXPECT_THROW(NLPSS(s, p), Invalid_parameter);
+  p = Parameters(); p.patch_resolution = 0;
+  EXPECT_THROW(NLPSS(s, p), Invalid_parameter);
+  p = Parameters(); p.patch_size = Length::spacings(0);
+  EXPECT_THROW(NLPSS(s, p), Invalid_parameter);
+  p = Parameters(); p.alpha = -1;
+  EXPECT_THROW(NLPSS(s, p), Invalid_parameter);
+  p = Parameters(); p.t0 = Length::absolute(std::nan(""));
+  EXPECT_THROW(NLPSS(s, p), Invalid_parameter);
+  Point_list few(pts.begin(), pts.begin() + 5);
+  EXPECT_THROW(CGAL::nlpss_smooth_point_set<CGAL::Parallel_tag>(few, Parameters(), np()), CGAL::NLPSS::Invalid_point_set);
+}
+
+TEST(NLPSS, CancellationLeavesInputUnchanged)
+{
+  const Point_list pts = sample(make_shape("sphere"), 3000, 0.01, 2);
+  Point_list p = pts;
+  EXPECT_FALSE(CGAL::nlpss_smooth_point_set<CGAL::Parallel_tag>(p, Parameters(), np().callback([](double f) { return f < 0.2; })));
+  EXPECT_EQ(p, pts);
+  EXPECT_FALSE(CGAL::nlpss_smooth_point_set<CGAL::Parallel_tag>(p, Parameters(), np().callback([](double f) { return f < 0.7; })));
+  EXPECT_EQ(p, pts);
+}
+
+// Accuracy against ground truth: regression guards on the ratio to the best local APSS.
+struct Accuracy_case { const char* shape; std::size_t n; double sigma; double max_ratio; };
+
+class NLPSS_accuracy : public ::testing::TestWithParam<Accuracy_case> {};
+
+TEST_P(NLPSS_accuracy, AgainstBestLocalAPSS)
+{
+  const Accuracy_case c = GetParam();
+  const Mesh mesh = make_shape(c.shape);
+  const Ground_truth gt(mesh);
+  const Point_list pts = sample(mesh, c.n, c.sigma * bbox_diagonal(mesh), 21);
+  const auto samples = make_samples(pts);
+  double best_t = 0;
+  const double best = best_apss_rms(samples, pts, gt, best_t);
+  const double paper = gt.errors(as_points(pts, filtered(NLPSS(samples, Parameters::paper())))).rms;
+  const double dflt = gt.errors(as_points(pts, filtered(NLPSS(samples, Parameters())))).rms;
+  std::printf("%s N=%zu sigma=%.2f%%: noisy %.5g | best APSS (t=%gs) %.5g | NLPSS paper %.5g (%.3fx) | NLPSS default %.5g (%.3fx)\n",
+              c.shape, c.n, 100 * c.sigma, gt.errors(pts).rms, best_t, best, paper, paper / best, dflt, dflt / best);
+  EXPECT_LT(dflt / best, c.max_ratio);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shapes, NLPSS_accuracy,
+                         ::testing::Values(Accuracy_case{"dimpled_sphere", 20000, 0.005, 1.3},
+                                           Accuracy_case{"ridged_torus", 20000, 0.005, 1.3},
+                                           Accuracy_case{"bumpy_sphere", 20000, 0.01, 1.3}));
+
+TEST(NLPSS, SmoothBlobBoilsDownToLocalModel)
+{
+  const Mesh mesh = make_shape("blob");
+  const Ground_truth gt(mesh);
+  const Point_list pts = sample(mesh, 15000, 0.005 * bbox_diagonal(mesh), 31);
+  const auto samples = make_samples(pts);
+  NLPSS s(samples, Parameters());
+  Point_list a = pts;
+  CGAL::project_onto_point_set_surface<CGAL::Parallel_tag>(a, s.coarse_surface(), np());
+  const double apss = gt.errors(a).rms, nl = gt.errors(as_points(pts, filtered(s))).rms;
+  std::printf("blob: APSS at t0 %.5g, NLPSS %.5g (%.3fx)\n", apss, nl, nl / apss);
+  EXPECT_LT(nl, 1.02 * apss);
+}
