@@ -4,3 +4,17 @@ project(Non_local_point_set_surface_3_Examples LANGUAGES CXX)
 if(NOT TARGET CGAL::Non_local_point_set_surface_3)
   find_package(CGAL_Non_local_point_set_surface_3 REQUIRED)
 endif()
+
+include(GNUInstallDirs)
+
+# The command-line driver (see `nlpss --help` and README.md).
+add_executable(nlpss nlpss.cpp)
+target_link_libraries(nlpss PRIVATE CGAL::Non_local_point_set_surface_3)
+install(TARGETS nlpss RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# Built-in noisy samples of the procedural ground-truth shapes, and distances to the truth
+# (for scripts/demo.sh and the driver's tests).
+add_executable(nlpss_make_demo_data nlpss_make_demo_data.cpp)
+target_include_directories(nlpss_make_demo_data PRIVATE
+  ${CMAKE_CURRENT_SOURCE_DIR}/../../test/Non_local_point_set_surface_3/include)
+target_link_libraries(nlpss_make_demo_data PRIVATE CGAL::Non_local_point_set_surface_3)

@@ -1,0 +1,354 @@
+// Copyright (c) 2026 The NLPSS package authors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// nlpss: the command-line driver of the package (smooth, reconstruct, enhance, outliers, info).
+// Run `nlpss --help`.
+#include "nlpss_cli_options.h"
+#include "nlpss_cli_io.h"
+#include "nlpss_cli_reconstruct.h"
+
+#include <CGAL/APSS_surface_3.h>
+#include <CGAL/HPSS_surface_3.h>
+#include <CGAL/IMLS_surface_3.h>
+#include <CGAL/Non_local_point_set_surface_3.h>
+#include <CGAL/RIMLS_surface_3.h>
+#include <CGAL/SPSS_surface_3.h>
+#include <CGAL/nlpss_point_set_processing.h>
+#include <CGAL/point_set_surface_projection.h>
+
+#ifdef CGAL_LINKED_WITH_TBB
+#include <tbb/global_control.h>
+#endif
+
+#include <iomanip>
+#include <memory>
+#include <numeric>
+
+using namespace nlpss_cli;
+using CT = CGAL::Parallel_if_available_tag;
+using Point_with_normal = std::pair<Point, Vector>;
+
+namespace {
+
+std::string fmt(double x)
+{
+  std::ostringstream s;
+  s << std::setprecision(6) << x;
+  return s.str();
+}
+
+// Adds a double property `name` with one value per sample (in the order of `ps`).
+void add_scalar(Point_set& ps, const std::string& name, const std::vector<double>& v)
+{
+  auto r = ps.add_property_map<double>(name, 0.);
+  auto map = r.first;
+  std::size_t k = 0;
+  for (Point_set::Index i : ps) map[i] = v[k++];
+}
+
+std::vector<Point_with_normal> copy_points(const Point_set& ps)
+{
+  std::vector<Point_with_normal> v;
+  v.reserve(ps.size());
+  for (Point_set::Index i : ps) v.emplace_back(ps.point(i), ps.normal(i));
+  return v;
+}
+
+void set_points(Point_set& ps, const std::vector<Point_with_normal>& v)
+{
+  std::size_t k = 0;
+  for (Point_set::Index i : ps) { ps.point(i) = v[k].first; ps.normal(i) = v[k].second; ++k; }
+}
+
+auto pwn_np()
+{
+  return CGAL::parameters::point_map(CGAL::First_of_pair_property_map<Point_with_normal>())
+      .normal_map(CGAL::Second_of_pair_property_map<Point_with_normal>());
+}
+
+// Projections of every sample onto a local model: positions, normals and m = <p - Pi(p), n>.
+template <class LM>
+std::vector<Point_with_normal> local_projections(const LM& surface, const Point_set& ps, std::vector<double>& m)
+{
+  std::vector<Point_with_normal> v = copy_points(ps);
+  const std::vector<Point_with_normal> original = v;
+  Progress progress("projecting onto the local surface");
+  if (!CGAL::project_onto_point_set_surface<CT>(v, surface, pwn_np().callback(progress.callback())))
+    throw Interrupted();
+  m.resize(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) m[i] = (original[i].first - v[i].first) * v[i].second;
+  return v;
+}
+
+void keep_only(Point_set& ps, const std::vector<char>& removed)
+{
+  Point_set kept;
+  kept.copy_properties(ps);
+  std::size_t k = 0;
+  for (Point_set::Index i : ps)
+    if (!removed[k++]) kept.insert(ps, i);
+  ps = std::move(kept);
+}
+
+// The rule of nlpss_remove_outliers(): at most `percent` of the samples, only scores > fmax,
+// the highest scores first; kept samples stay in their order.
+std::vector<char> outlier_selection(const std::vector<double>& score, double percent, double fmax)
+{
+  const std::size_t N = score.size();
+  std::vector<std::size_t> order(N);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return score[a] > score[b]; });
+  const std::size_t max_removed = std::size_t(std::floor(percent / 100.0 * N));
+  std::vector<char> removed(N, 0);
+  for (std::size_t k = 0; k < max_removed && score[order[k]] > fmax; ++k) removed[order[k]] = 1;
+  return removed;
+}
+
+template <class LM>
+int run(const Options& o, Point_set& ps, bool had_normals)
+{
+  using NL = CGAL::Non_local_point_set_surface_3<K, LM, CT>;
+  std::shared_ptr<const CGAL::PSS_sample_set_3> samples;
+  try {
+    samples = std::make_shared<const CGAL::PSS_sample_set_3>(ps, ps.parameters());
+  } catch (const CGAL::NLPSS::Invalid_point_set& e) {
+    throw Runtime_error("'" + o.in + "': " + e.what());
+  }
+  const double s = samples->average_spacing();
+  CGAL::NLPSS::Parameters prm = make_parameters(o);
+  if (o.h) prm.h = o.h->resolve(s);
+  if (!o.local) {
+    try { prm.validate(s); } catch (const CGAL::NLPSS::Invalid_parameter& e) { throw Usage_error(e.what()); }
+    if (o.similarity_to && *o.similarity_to >= (long long)samples->size())
+      throw Usage_error("--similarity-to " + std::to_string(*o.similarity_to) + ": there are only " +
+                        std::to_string(samples->size()) + " samples");
+  }
+  const std::size_t N = samples->size();
+
+  // ---- info -----------------------------------------------------------------------------
+  if (o.command == "info") {
+    const auto& lo = samples->bbox_min();
+    const auto& hi = samples->bbox_max();
+    std::cout << "file:               " << o.in << "\n"
+              << "samples:            " << N << "\n"
+              << "normals:            " << (had_normals ? "present" : "absent (estimated and oriented here)") << "\n"
+              << "properties:         ";
+    for (const auto& name : ps.properties()) std::cout << name << " ";
+    std::cout << "\n"
+              << "bbox:               [" << fmt(lo.x()) << ", " << fmt(hi.x()) << "] x [" << fmt(lo.y()) << ", " << fmt(hi.y())
+              << "] x [" << fmt(lo.z()) << ", " << fmt(hi.z()) << "]\n"
+              << "bbox diagonal:      " << fmt(samples->bbox_diagonal()) << "\n"
+              << "average spacing s:  " << fmt(s) << "\n"
+              << "operator:           " << o.op << (o.local ? " (local)" : " (non-local)") << "\n"
+              << "t0:                 " << fmt(prm.t0.resolve(s)) << " (" << fmt(prm.t0.resolve(s) / s) << " s)\n";
+    if (o.local) {
+      std::cout.flush();
+      return EXIT_OK;
+    }
+    Progress progress("building the NLPSS");
+    const NL op(samples, prm, progress.callback());
+    progress.finish();
+    std::cout << "t1:                 " << fmt(op.t1()) << " (" << fmt(op.t1() / s) << " s)\n"
+              << "patch size l:       " << fmt(op.patch_size()) << " (" << fmt(op.patch_size() / s) << " s)\n"
+              << "patch resolution n: " << op.patch_resolution() << " (" << (2 * op.patch_resolution() + 1) << "x"
+              << (2 * op.patch_resolution() + 1) << " values)\n"
+              << "h:                  " << fmt(op.h()) << (o.h ? "" : " (automatic)") << "\n"
+              << "alpha:              " << fmt(prm.alpha) << "\n"
+              << "noise estimate:     " << fmt(op.estimated_sample_noise()) << " (" << fmt(op.estimated_sample_noise() / s)
+              << " s, " << fmt(100 * op.estimated_sample_noise() / samples->bbox_diagonal()) << "% of the diagonal)\n";
+    std::cout.flush();
+    return EXIT_OK;
+  }
+
+  // ---- the local model alone --------------------------------------------------------------
+  if (o.local) {
+    const LM surface(samples, prm.t0);
+    if (o.command == "reconstruct") {
+      Mesh mesh;
+      Progress progress("meshing the local surface");
+      reconstruct_mesh(surface, mesh, o.seed, progress);
+      progress.finish();
+      write_mesh(o.out, mesh, o.ascii);
+      say("wrote " + o.out + " (" + std::to_string(mesh.number_of_vertices()) + " vertices, " +
+          std::to_string(mesh.number_of_faces()) + " faces)");
+      return EXIT_OK;
+    }
+    std::vector<double> m;
+    std::vector<Point_with_normal> proj = local_projections(surface, ps, m);
+    std::vector<double> score(N);
+    for (std::size_t i = 0; i < N; ++i) score[i] = std::abs(m[i]);
+    if (o.command == "smooth") {
+      set_points(ps, proj);
+    } else if (o.command == "enhance") {
+      // Pi^t0(p) + beta m(p) n^t0: the local analogue of eq. (12).
+      for (std::size_t i = 0; i < N; ++i) proj[i].first = proj[i].first + (*o.beta * m[i]) * proj[i].second;
+      set_points(ps, proj);
+    } else if (o.command == "outliers") {
+      if (o.remove) {
+        keep_only(ps, outlier_selection(score, o.percent ? *o.percent : (o.fmax ? 100. : 10.), o.fmax ? o.fmax->resolve(s) : 0.));
+      } else {
+        add_scalar(ps, "outlier_score", score);
+      }
+    }
+    if (o.scalars && !(o.command == "outliers" && o.remove)) {
+      add_scalar(ps, "m", m);
+      if (!(o.command == "outliers")) add_scalar(ps, "outlier_score", score);
+    }
+    write_point_set(o.out, ps, o.ascii);
+    say("wrote " + o.out + " (" + std::to_string(ps.size()) + " samples)");
+    return EXIT_OK;
+  }
+
+  // ---- non-local ----------------------------------------------------------------------------
+  Progress build_progress("building the NLPSS");
+  std::optional<NL> op;
+  try {
+    op.emplace(samples, prm, build_progress.callback());
+  } catch (const CGAL::NLPSS::Operation_cancelled&) {
+    throw Interrupted();
+  } catch (const CGAL::NLPSS::Invalid_parameter& e) {
+    throw Usage_error(e.what());
+  }
+  build_progress.finish();
+  say("NLPSS over " + std::to_string(N) + " samples: s = " + fmt(s) + ", t0 = " + fmt(op->t0()) + ", t1 = " + fmt(op->t1()) +
+      ", l = " + fmt(op->patch_size()) + ", n = " + std::to_string(op->patch_resolution()) + ", h = " + fmt(op->h()) +
+      " (" + fmt(build_progress.seconds()) + " s)");
+
+  if (o.command == "reconstruct") {
+    Mesh mesh;
+    Progress progress("meshing the NLPSS");
+    reconstruct_mesh(*op, mesh, o.seed, progress);
+    progress.finish();
+    write_mesh(o.out, mesh, o.ascii);
+    say("wrote " + o.out + " (" + std::to_string(mesh.number_of_vertices()) + " vertices, " +
+        std::to_string(mesh.number_of_faces()) + " faces)");
+    return EXIT_OK;
+  }
+
+  // Per-sample scalars are taken before the samples move (they describe the input).
+  std::vector<double> score, m, mnl;
+  const bool want_scores = o.command == "outliers" || o.scalars;
+  if (want_scores) {
+    Progress progress("non-local displacements");
+    m.resize(N);
+    mnl.resize(N);
+    score.resize(N);
+    if (!CGAL::NLPSS::internal::parallel_for<CT>(
+            N,
+            [&](std::size_t i) {
+              m[i] = op->displacement(i);
+              mnl[i] = op->non_local_displacement(i);
+              score[i] = std::abs(m[i] - mnl[i]);  // eq. (13), as nlpss_outlier_scores()
+            },
+            progress.callback()))
+      throw Interrupted();
+  }
+  std::vector<double> similarity;
+  if (o.similarity_to) similarity = op->weights_of_sample(std::size_t(*o.similarity_to));
+
+  if (o.command == "smooth" || o.command == "enhance") {
+    std::vector<Point_with_normal> v = copy_points(ps);
+    Progress progress(o.command == "smooth" ? "smoothing" : "enhancing");
+    const bool done = o.command == "smooth"
+                          ? CGAL::nlpss_smooth_point_set<CT>(v, *op, pwn_np().callback(progress.callback()))
+                          : CGAL::nlpss_enhance_point_set<CT>(v, *op, *o.beta, pwn_np().callback(progress.callback()));
+    if (!done) throw Interrupted();
+    progress.finish();
+    set_points(ps, v);
+  }
+  std::vector<char> removed;
+  if (o.command == "outliers") {
+    if (o.remove) removed = outlier_selection(score, o.percent ? *o.percent : (o.fmax ? 100. : 10.), o.fmax ? o.fmax->resolve(s) : 0.);
+    else add_scalar(ps, "outlier_score", score);
+  }
+  if (o.scalars) {
+    add_scalar(ps, "m", m);
+    add_scalar(ps, "m_nl", mnl);
+    if (o.command != "outliers" || o.remove) add_scalar(ps, "outlier_score", score);
+  }
+  if (!similarity.empty()) add_scalar(ps, "similarity", similarity);
+  if (!removed.empty()) {
+    const std::size_t r = std::size_t(std::count(removed.begin(), removed.end(), 1));
+    keep_only(ps, removed);
+    say("removed " + std::to_string(r) + " outliers of " + std::to_string(N) + " samples");
+  }
+  check_interrupted();
+  write_point_set(o.out, ps, o.ascii);
+  say("wrote " + o.out + " (" + std::to_string(ps.size()) + " samples)");
+  return EXIT_OK;
+}
+
+int dispatch(const Options& o, Point_set& ps, bool had_normals)
+{
+  if (o.op == "spss") return run<CGAL::SPSS_surface_3<K>>(o, ps, had_normals);
+  if (o.op == "imls") return run<CGAL::IMLS_surface_3<K>>(o, ps, had_normals);
+  if (o.op == "rimls") return run<CGAL::RIMLS_surface_3<K>>(o, ps, had_normals);
+  if (o.op == "hpss") return run<CGAL::HPSS_surface_3<K>>(o, ps, had_normals);
+  return run<CGAL::APSS_surface_3<K>>(o, ps, had_normals);
+}
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+  install_sigint_handler();
+  Options o;
+  try {
+    o = parse(argc, argv);
+    if (o.help) {
+      std::cout << (o.command.empty() ? std::string(program_help()) : command_help(o.command));
+      return EXIT_OK;
+    }
+    quiet_flag() = o.quiet;
+    if (!o.out.empty()) {
+      const std::string e = lower_extension(o.out);
+      if (o.command == "reconstruct" && e != ".off" && e != ".ply" && e != ".obj")
+        throw Usage_error("MESH '" + o.out + "': unknown extension '" + e + "' (.off, .ply or .obj)");
+      if (o.command != "reconstruct" && e != ".ply") throw Usage_error("OUT '" + o.out + "' must be a .ply file");
+    }
+    if (!o.out.empty()) check_output(o, o.out);
+    if (!o.render.empty()) {
+      if (lower_extension(o.render) != ".png") throw Usage_error("--render '" + o.render + "' must be a .png file");
+      check_output(o, o.render);
+    }
+#ifdef CGAL_LINKED_WITH_TBB
+    std::unique_ptr<tbb::global_control> threads;
+    if (o.threads > 0)
+      threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(o.threads));
+#endif
+    if (o.exact) say("--exact: the non-local sum is exact over all samples (the library's only mode)");
+    if (o.local && (o.t1 || o.patch_size || o.patch_resolution || o.h || o.alpha || o.similarity_to))
+      say("--local: t1 and the non-local options are ignored");
+
+    Point_set ps;
+    bool had_normals = true;
+    read_input(o.in, ps, had_normals);
+    const int rc = dispatch(o, ps, had_normals);
+    if (rc == EXIT_OK && !o.render.empty()) render(o.out, o.render, o.command != "reconstruct");
+    return rc;
+  } catch (const Usage_error& e) {
+    std::cerr << "nlpss: error: " << e.what() << std::endl;
+    return EXIT_USAGE;
+  } catch (const Interrupted&) {
+    std::cerr << "\nnlpss: interrupted; nothing was written" << std::endl;
+    return EXIT_INTERRUPTED;
+  } catch (const CGAL::NLPSS::Operation_cancelled&) {
+    std::cerr << "\nnlpss: interrupted; nothing was written" << std::endl;
+    return EXIT_INTERRUPTED;
+  } catch (const CGAL::NLPSS::Invalid_point_set& e) {
+    std::cerr << "nlpss: error: '" << o.in << "': " << e.what() << std::endl;
+    return EXIT_RUNTIME;
+  } catch (const CGAL::NLPSS::Invalid_parameter& e) {
+    std::cerr << "nlpss: error: " << e.what() << std::endl;
+    return EXIT_USAGE;
+  } catch (const Runtime_error& e) {
+    std::cerr << "nlpss: error: " << e.what() << std::endl;
+    return EXIT_RUNTIME;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "nlpss: error: out of memory" << std::endl;
+    return EXIT_RUNTIME;
+  } catch (const std::exception& e) {
+    std::cerr << "nlpss: error: " << e.what() << std::endl;
+    return EXIT_RUNTIME;
+  }
+}
