@@ -144,7 +144,12 @@ public:
     e.normal = c.normal;
     e.coarse_value = (x - c.point).dot(c.normal);
     thread_local std::vector<float> d;
-    m->compute_descriptor(c.point, c.normal, d);
+    {
+      // At a sample, its patch is the leave-one-out one, as in project_sample().
+      const NLPSS::Neighbor nn = m->samples->nearest(x);
+      typename LocalModel::Leave_out guard(m->prm.leave_one_out && nn.second == 0 ? std::size_t(nn.first) : std::size_t(-1));
+      m->compute_descriptor(c.point, c.normal, d);
+    }
     e.displacement = m->non_local_mean(d.data(), c.point, std::size_t(-1));
     e.value = e.coarse_value - e.displacement;  // eq. (11)
     return e;
@@ -340,6 +345,10 @@ private:
             base_n[i] = c.normal;
             base_flags[i] = c.flags;
             disp[i] = (S.point(i) - c.point).dot(c.normal);  // eq. (4)
+            // Leave-one-out patch values: with p_i inside its own S_t1 fits, descriptors
+            // similar to D_i would select samples whose displacement noise resembles p_i's
+            // and the non-local mean would reproduce the noise.
+            typename LocalModel::Leave_out guard(prm.leave_one_out ? i : std::size_t(-1));
             compute_descriptor(c.point, c.normal, &desc[i], N);
             const int centre = P / 2;
             value[i] = prm.estimator == NLPSS::Estimator::displacement ? disp[i] : -double(desc[std::size_t(centre) * N + i]);

@@ -74,6 +74,9 @@ struct Parameters
   /// look similar because of the noise and reproduce it (measured on a smooth blob). Default:
   /// t1 + l / sqrt(2), the distance beyond which two patches share no sample; 0 disables it.
   std::optional<Length> exclusion_radius;
+  /// Sample i's own patch is computed from S_t1 without p_i (leave-one-out), so that the
+  /// noise of m(p_i) and the noise of its descriptor are independent. Default true.
+  bool leave_one_out = true;
 
   /// The paper's formulation: eq. (5) on raw displacements, gradient orientation (eq. 7).
   static Parameters paper()
@@ -83,6 +86,7 @@ struct Parameters
     p.estimator = Estimator::displacement;
     p.relative_to_coarse = false;
     p.exclusion_radius = Length::absolute(0);
+    p.leave_one_out = false;
     return p;
   }
 

@@ -112,6 +112,20 @@ public:
   // ---- support rule --------------------------------------------------------------
   // r(x) = max(t, 1.5 d_k(x)), d_k the distance to the k-th nearest sample: continuous in x,
   // never fewer than k neighbours, flagged SUPPORT_GROWN when r > t.
+  // Index of a sample to leave out of every fit of this thread (none by default); see
+  // Leave_out. Used by NLPSS so that a sample's descriptor does not contain its own noise.
+  static std::uint32_t& left_out()
+  {
+    thread_local std::uint32_t index = std::uint32_t(-1);
+    return index;
+  }
+  struct Leave_out
+  {
+    std::uint32_t previous;
+    explicit Leave_out(std::size_t i) : previous(left_out()) { left_out() = std::uint32_t(i); }
+    ~Leave_out() { left_out() = previous; }
+  };
+
   void gather(const Vector3& q, Neighborhood& nb) const
   {
     thread_local std::vector<Neighbor> found;
@@ -136,6 +150,9 @@ public:
       nb.flags |= SUPPORT_GROWN;
       S.radius_search(q, r, found);
     }
+    const std::uint32_t skip = left_out();
+    if (skip != std::uint32_t(-1))
+      found.erase(std::remove_if(found.begin(), found.end(), [skip](const Neighbor& a) { return a.first == skip; }), found.end());
     nb.radius = r;
     const double inv_r = 1 / r;
     nb.index.resize(found.size());
