@@ -18,3 +18,7 @@ add_executable(nlpss_make_demo_data nlpss_make_demo_data.cpp)
 target_include_directories(nlpss_make_demo_data PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/../../test/Non_local_point_set_surface_3/include)
 target_link_libraries(nlpss_make_demo_data PRIVATE CGAL::Non_local_point_set_surface_3)
+
+# The user-manual example (filtering in under 80 lines).
+add_executable(nlpss_smooth_point_set nlpss_smooth_point_set.cpp)
+target_link_libraries(nlpss_smooth_point_set PRIVATE CGAL::Non_local_point_set_surface_3)
