@@ -8,7 +8,7 @@ endif()
 include(GNUInstallDirs)
 
 # The command-line driver (see `nlpss --help` and README.md).
-add_executable(nlpss nlpss.cpp)
+add_executable(nlpss nlpss.cpp nlpss_cli_reconstruct.cpp)
 target_link_libraries(nlpss PRIVATE CGAL::Non_local_point_set_surface_3)
 install(TARGETS nlpss RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
@@ -22,3 +22,13 @@ target_link_libraries(nlpss_make_demo_data PRIVATE CGAL::Non_local_point_set_sur
 # The user-manual example (filtering in under 80 lines).
 add_executable(nlpss_smooth_point_set nlpss_smooth_point_set.cpp)
 target_link_libraries(nlpss_smooth_point_set PRIVATE CGAL::Non_local_point_set_surface_3)
+
+# The driver's command-line tests (label "cli"): every subcommand and every bad input.
+if(BUILD_TESTING)
+  add_test(NAME nlpss_cli
+           COMMAND ${CMAKE_COMMAND} -DNLPSS=$<TARGET_FILE:nlpss> -DDATA=$<TARGET_FILE:nlpss_make_demo_data>
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_test
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/../../test/Non_local_point_set_surface_3/test_cli.cmake)
+  set_tests_properties(nlpss_cli PROPERTIES LABELS cli TIMEOUT 300)
+endif()
+

@@ -104,6 +104,14 @@ std::vector<char> outlier_selection(const std::vector<double>& score, double per
   return removed;
 }
 
+Reconstruction_options mesh_options(const Options& o)
+{
+  Reconstruction_options r;
+  r.seed = o.seed;
+  r.mesh_3 = o.mesher == "mesh_3";
+  return r;
+}
+
 template <class LM>
 int run(const Options& o, Point_set& ps, bool had_normals)
 {
@@ -166,11 +174,10 @@ int run(const Options& o, Point_set& ps, bool had_normals)
     if (o.command == "reconstruct") {
       Mesh mesh;
       Progress progress("meshing the local surface");
-      reconstruct_mesh(surface, mesh, o.seed, progress);
+      const std::string summary = reconstruct_mesh(Any_surface(surface, surface.scale()), mesh, mesh_options(o), progress);
       progress.finish();
       write_mesh(o.out, mesh, o.ascii);
-      say("wrote " + o.out + " (" + std::to_string(mesh.number_of_vertices()) + " vertices, " +
-          std::to_string(mesh.number_of_faces()) + " faces)");
+      say("wrote " + o.out + " (" + summary + ", " + fmt(progress.seconds()) + " s)");
       return EXIT_OK;
     }
     std::vector<double> m;
@@ -217,11 +224,10 @@ int run(const Options& o, Point_set& ps, bool had_normals)
   if (o.command == "reconstruct") {
     Mesh mesh;
     Progress progress("meshing the NLPSS");
-    reconstruct_mesh(*op, mesh, o.seed, progress);
+    const std::string summary = reconstruct_mesh(Any_surface(*op, op->t0()), mesh, mesh_options(o), progress);
     progress.finish();
     write_mesh(o.out, mesh, o.ascii);
-    say("wrote " + o.out + " (" + std::to_string(mesh.number_of_vertices()) + " vertices, " +
-        std::to_string(mesh.number_of_faces()) + " faces)");
+    say("wrote " + o.out + " (" + summary + ", " + fmt(progress.seconds()) + " s)");
     return EXIT_OK;
   }
 

@@ -59,6 +59,8 @@ struct Options
   std::optional<CGAL::NLPSS::Length> fmax;
   std::optional<double> percent;
   bool remove = false;
+  // reconstruct
+  std::string mesher = "mesh_3";
 };
 
 inline const char* program_help()
@@ -116,7 +118,8 @@ inline std::string command_help(const std::string& c)
 {
   std::string u;
   if (c == "smooth") u = "Usage: nlpss smooth IN OUT [OPTIONS]\nProjects every sample onto the NLPSS (paper section IV.D), or onto the local model with --local.\n";
-  else if (c == "reconstruct") u = "Usage: nlpss reconstruct IN MESH [OPTIONS]\nMeshes the zero set of the NLPSS (or of the local model with --local); MESH is .off, .ply or .obj.\n";
+  else if (c == "reconstruct") u = "Usage: nlpss reconstruct IN MESH [OPTIONS]\nMeshes the zero set of the NLPSS (or of the local model with --local); MESH is .off, .ply or .obj.\n"
+                                   "  --mesher M           mesh_3 (default; parallel with TBB) or surface_mesher\n";
   else if (c == "enhance") u = "Usage: nlpss enhance IN OUT --beta B [OPTIONS]\nDetail enhancement (eq. 12): p = Pi^t0(p) + B m_NL(p) n; B > 1 enhances, B = 1 is smoothing.\n"
                                "  --beta B             enhancement factor (required)\n";
   else if (c == "outliers") u = "Usage: nlpss outliers IN OUT [--fmax L | --percent P] [--remove] [OPTIONS]\n"
@@ -239,6 +242,10 @@ inline Options parse(int argc, char** argv)
       o.percent = p;
     }
     else if (a == "--remove" && o.command == "outliers") o.remove = flag();
+    else if (a == "--mesher" && o.command == "reconstruct") {
+      o.mesher = next();
+      if (o.mesher != "mesh_3" && o.mesher != "surface_mesher") throw Usage_error("unknown mesher '" + o.mesher + "' (mesh_3, surface_mesher)");
+    }
     else if (a.size() > 1 && a[0] == '-') throw Usage_error("unknown option '" + a + "'" + (o.command.empty() ? "" : " for " + o.command));
     else positional.push_back(a);
   }

@@ -4,7 +4,7 @@
 // Built-in data for the demo and the driver's tests, from the procedural ground-truth shapes
 // of test/Non_local_point_set_surface_3/include/nlpss_test_shapes.h (no download):
 //
-//   nlpss_make_demo_data sample OUT.ply [--shape S] [--n N] [--sigma P] [--seed S] [--no-normals] [--ascii]
+//   nlpss_make_demo_data sample OUT.{ply,xyz,pwn,off} [--shape S] [--n N] [--sigma P] [--seed S] [--no-normals] [--ascii]
 //       N samples (default 20000) of shape S (default bumpy_sphere: 120 identical bumps),
 //       Gaussian noise of P percent of the bbox diagonal (default 0.5), jet normals oriented by
 //       the truth (or none), written as PLY with a per-sample property `label` (int).
@@ -196,10 +196,14 @@ int main(int argc, char** argv)
         auto it = normals ? ps.insert(pts[i].first, pts[i].second) : ps.insert(pts[i].first);
         label[*it] = int(i % 7);
       }
+      const std::string ext = files[0].substr(files[0].find_last_of('.') + 1);
       std::ofstream os(files[0], std::ios::binary);
       os.precision(17);
       CGAL::IO::set_mode(os, ascii ? CGAL::IO::ASCII : CGAL::IO::BINARY);
-      if (!CGAL::IO::write_PLY(os, ps)) return 1;
+      const bool ok = ext == "ply" ? CGAL::IO::write_PLY(os, ps)
+                      : ext == "off" ? CGAL::IO::write_OFF(os, ps)
+                                     : CGAL::IO::write_XYZ(os, ps);  // .xyz, .pwn (with normals)
+      if (!ok) return 1;
       std::cerr << "nlpss_make_demo_data: " << n << " samples of " << shape << ", sigma " << sigma_percent
                 << "% of the diagonal (" << sigma_percent / 100 * diag << "), seed " << seed << " -> " << files[0] << "\n";
       return 0;
