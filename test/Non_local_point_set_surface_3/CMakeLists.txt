@@ -20,3 +20,4 @@ endfunction()
 
 nlpss_test(test_local_models test_local_models.cpp)
 nlpss_test(test_nlpss test_nlpss.cpp)
+nlpss_test(test_reconstruction test_reconstruction.cpp)

@@ -1,0 +1,199 @@
+// Copyright (c) 2026 The NLPSS package authors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// The one place that knows CGAL-version-specific mesher calls. A port to another CGAL touches
+// only this file:
+//  - Mesh_3 parameters are Boost.Parameter keywords up to 5.5 (`params::facet_angle = 25`)
+//    and CGAL named parameters from 5.6 on (`params::facet_angle(25).facet_size(..)`,
+//    CGAL PR #6642);
+//  - Mesh_3's stop flag is the undocumented `Mesh_3_options::pointer_to_stop_atomic_boolean`
+//    in 5.5 (checked between refinement steps); later versions are not verified here and
+//    fall back to "no stop flag" (cancellation then waits for the end of the meshing);
+//  - Surface_mesher (`make_surface_mesh`) is deprecated since 6.0: it is compiled only while
+//    `CGAL_NLPSS_HAS_SURFACE_MESHER` is 1 (always before 6.0; from 6.0 on unless
+//    `CGAL_NO_DEPRECATED_CODE` is defined).
+#ifndef CGAL_NLPSS_INTERNAL_MESHER_COMPATIBILITY_H
+#define CGAL_NLPSS_INTERNAL_MESHER_COMPATIBILITY_H
+
+#include <CGAL/version.h>
+
+#include <atomic>
+
+#if CGAL_VERSION_NR < 1060000000 || !defined(CGAL_NO_DEPRECATED_CODE)
+#  define CGAL_NLPSS_HAS_SURFACE_MESHER 1
+#else
+#  define CGAL_NLPSS_HAS_SURFACE_MESHER 0
+#endif
+
+#if CGAL_VERSION_NR >= 1050600000
+#  define CGAL_NLPSS_MESH_3_NAMED_PARAMETERS 1
+#else
+#  define CGAL_NLPSS_MESH_3_NAMED_PARAMETERS 0
+#endif
+
+// Whether Mesh_3 can be stopped from the outside (verified with CGAL 5.5.1 only).
+#if CGAL_VERSION_NR < 1050600000 && !defined(CGAL_NO_ATOMIC)
+#  define CGAL_NLPSS_MESH_3_HAS_STOP_FLAG 1
+#else
+#  define CGAL_NLPSS_MESH_3_HAS_STOP_FLAG 0
+#endif
+
+#if CGAL_NLPSS_HAS_SURFACE_MESHER
+#  include <CGAL/Surface_mesh_default_triangulation_3.h>
+#  include <CGAL/Surface_mesh_complex_2_in_triangulation_3.h>
+#  include <CGAL/Surface_mesh_default_criteria_3.h>
+#  include <CGAL/Implicit_surface_3.h>
+#  include <CGAL/make_surface_mesh.h>
+#  include <CGAL/IO/facets_in_complex_2_to_triangle_mesh.h>
+#endif
+
+#include <CGAL/Labeled_mesh_domain_3.h>
+#include <CGAL/Mesh_triangulation_3.h>
+#include <CGAL/Mesh_complex_3_in_triangulation_3.h>
+#include <CGAL/Mesh_criteria_3.h>
+#include <CGAL/make_mesh_3.h>
+#include <CGAL/facets_in_complex_3_to_triangle_mesh.h>
+
+namespace CGAL {
+namespace NLPSS {
+namespace internal {
+
+/// Topology requested from the meshers.
+enum class Mesh_topology { manifold, manifold_with_boundary, non_manifold };
+
+#if CGAL_NLPSS_HAS_SURFACE_MESHER
+// ---- Surface_mesher ---------------------------------------------------------------------
+
+/// The triangulation used by `make_surface_mesh` for the kernel K.
+template <class K>
+using Surface_mesher_triangulation_3 =
+    typename Surface_mesher::Surface_mesh_default_triangulation_3_generator<K>::Type;
+
+/*
+  Meshes the zero level of `f` inside `sphere` with Surface_mesher into `c2t3`.
+  `absolute_error` is the bisection tolerance (Implicit_surface_3 takes it relative to the
+  sphere radius). Returns the number of vertices of the triangulation.
+*/
+template <class C2T3, class Function, class Sphere>
+std::size_t surface_mesher_make_mesh(C2T3& c2t3, const Function& f, const Sphere& sphere,
+                                     double absolute_error, double angle, double radius, double distance,
+                                     Mesh_topology topology, int initial_points)
+{
+  using Tr = typename C2T3::Triangulation;
+  using GT = typename Tr::Geom_traits;
+  using FT = typename GT::FT;
+  using Point = typename GT::Point_3;
+  using Surface = CGAL::Implicit_surface_3<GT, std::function<FT(Point)>>;
+  const double R = std::sqrt(CGAL::to_double(sphere.squared_radius()));
+  std::function<FT(Point)> fn = [f](const Point& p) { return FT(f(p)); };
+  const Surface surface{fn, typename GT::Sphere_3(sphere.center(), sphere.squared_radius()), FT(absolute_error / R)};
+  const CGAL::Surface_mesh_default_criteria_3<Tr> criteria{FT(angle), FT(radius), FT(distance)};
+  switch (topology) {
+  case Mesh_topology::manifold:
+    CGAL::make_surface_mesh(c2t3, surface, criteria, CGAL::Manifold_tag(), initial_points); break;
+  case Mesh_topology::manifold_with_boundary:
+    CGAL::make_surface_mesh(c2t3, surface, criteria, CGAL::Manifold_with_boundary_tag(), initial_points); break;
+  case Mesh_topology::non_manifold:
+    CGAL::make_surface_mesh(c2t3, surface, criteria, CGAL::Non_manifold_tag(), initial_points); break;
+  }
+  return c2t3.triangulation().number_of_vertices();
+}
+
+template <class C2T3, class TriangleMesh>
+void surface_mesher_output(const C2T3& c2t3, TriangleMesh& mesh)
+{
+  CGAL::facets_in_complex_2_to_triangle_mesh(c2t3, mesh);
+}
+#endif // CGAL_NLPSS_HAS_SURFACE_MESHER
+
+// ---- Mesh_3 -----------------------------------------------------------------------------
+
+/// The Mesh_3 types for an implicit domain over kernel K.
+template <class K, class ConcurrencyTag>
+struct Mesh_3_types
+{
+  using Domain = CGAL::Labeled_mesh_domain_3<K>;
+#ifdef CGAL_LINKED_WITH_TBB
+  using Tag = ConcurrencyTag;
+#else
+  using Tag = CGAL::Sequential_tag;
+#endif
+  using Tr = typename CGAL::Mesh_triangulation_3<Domain, CGAL::Default, Tag>::type;
+  using C3T3 = CGAL::Mesh_complex_3_in_triangulation_3<Tr>;
+  using Criteria = CGAL::Mesh_criteria_3<Tr>;
+};
+
+/// `Labeled_mesh_domain_3::create_implicit_mesh_domain(f, bbox, relative_error_bound)`.
+/// The error bound of Mesh_3 is relative to half the diagonal of the bounding box.
+template <class Domain, class Function, class BoundingObject>
+Domain make_implicit_mesh_domain(const Function& f, const BoundingObject& bounds, double relative_error)
+{
+  namespace p = CGAL::parameters;
+#if CGAL_NLPSS_MESH_3_NAMED_PARAMETERS
+  return Domain::create_implicit_mesh_domain(f, bounds, p::relative_error_bound(relative_error));
+#else
+  return Domain::create_implicit_mesh_domain(f, bounds, p::relative_error_bound = relative_error);
+#endif
+}
+
+/// Surface-only criteria (no cell criteria).
+template <class Criteria>
+Criteria make_facet_criteria(double angle, double size, double distance)
+{
+  namespace p = CGAL::parameters;
+#if CGAL_NLPSS_MESH_3_NAMED_PARAMETERS
+  return Criteria(p::facet_angle(angle).facet_size(size).facet_distance(distance));
+#else
+  return Criteria(p::facet_angle = angle, p::facet_size = size, p::facet_distance = distance);
+#endif
+}
+
+/*
+  make_mesh_3 without perturbation, exudation or optimisation (a surface mesh is all we want),
+  with the requested topology and, where the CGAL version allows it, a stop flag checked
+  between refinement steps. Returns the complex.
+*/
+template <class C3T3, class Domain, class Criteria>
+C3T3 make_surface_mesh_3(const Domain& domain, const Criteria& criteria, Mesh_topology topology,
+                         std::atomic<bool>* stop)
+{
+  namespace p = CGAL::parameters;
+#if CGAL_NLPSS_MESH_3_NAMED_PARAMETERS
+  (void)stop;
+  switch (topology) {
+  case Mesh_topology::manifold:
+    return CGAL::make_mesh_3<C3T3>(domain, criteria, p::no_perturb().no_exude().manifold());
+  case Mesh_topology::manifold_with_boundary:
+    return CGAL::make_mesh_3<C3T3>(domain, criteria, p::no_perturb().no_exude().manifold_with_boundary());
+  default:
+    return CGAL::make_mesh_3<C3T3>(domain, criteria, p::no_perturb().no_exude().non_manifold());
+  }
+#else
+  p::internal::Mesh_3_options options;
+#  if CGAL_NLPSS_MESH_3_HAS_STOP_FLAG
+  options.pointer_to_stop_atomic_boolean = stop;
+#  else
+  (void)stop;
+#  endif
+  switch (topology) {
+  case Mesh_topology::manifold:
+    return CGAL::make_mesh_3<C3T3>(domain, criteria, p::no_perturb(), p::no_exude(), p::manifold(), options);
+  case Mesh_topology::manifold_with_boundary:
+    return CGAL::make_mesh_3<C3T3>(domain, criteria, p::no_perturb(), p::no_exude(), p::manifold_with_boundary(), options);
+  default:
+    return CGAL::make_mesh_3<C3T3>(domain, criteria, p::no_perturb(), p::no_exude(), p::non_manifold(), options);
+  }
+#endif
+}
+
+template <class C3T3, class TriangleMesh>
+void mesh_3_output(const C3T3& c3t3, TriangleMesh& mesh)
+{
+  CGAL::facets_in_complex_3_to_triangle_mesh(c3t3, mesh);
+}
+
+} // namespace internal
+} // namespace NLPSS
+} // namespace CGAL
+
+#endif // CGAL_NLPSS_INTERNAL_MESHER_COMPATIBILITY_H

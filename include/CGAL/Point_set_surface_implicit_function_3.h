@@ -1,0 +1,314 @@
+// Copyright (c) 2026 The NLPSS package authors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef CGAL_POINT_SET_SURFACE_IMPLICIT_FUNCTION_3_H
+#define CGAL_POINT_SET_SURFACE_IMPLICIT_FUNCTION_3_H
+
+#include <CGAL/PSS_sample_set_3.h>
+#include <CGAL/NLPSS/exceptions.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+namespace CGAL {
+
+namespace NLPSS {
+namespace internal {
+
+// The reference scale of a surface: t0() for the non-local surface, scale() for a local model.
+template <class S, class = void>
+struct Has_t0 : std::false_type {};
+template <class S>
+struct Has_t0<S, decltype(void(std::declval<const S&>().t0()))> : std::true_type {};
+
+template <class S>
+double reference_scale(const S& s)
+{
+  if constexpr (Has_t0<S>::value) return s.t0();
+  else return s.scale();
+}
+
+inline double smoothstep(double u)
+{
+  if (u <= 0) return 0;
+  if (u >= 1) return 1;
+  return u * u * (3 - 2 * u);
+}
+
+} // namespace internal
+} // namespace NLPSS
+
+/*!
+\ingroup PkgNLPSSRef
+
+\brief Adapts any point set surface of this package (the five local models and
+`Non_local_point_set_surface_3`) to CGAL's `ImplicitFunction` concept, with the interface of
+`Poisson_reconstruction_function` (`operator()`, `bounding_sphere()`, `get_inner_point()`),
+so that code written for Poisson works by swapping the type.
+
+<b>The function.</b> Let `t0` be the reference scale of the surface (`t0()` of the non-local
+surface, `scale()` of a local model), `d(x)` the distance from `x` to the nearest sample and
+`c = data_radius_factor()` (2 by default). Then
+- for `d(x) <= c t0`: `f(x)` is the surface's own implicit function, `surface.evaluate(x).value`
+  (for NLPSS the f_NL of eq. (11));
+- for `d(x) >= (c + 1) t0`: `f(x)` is the <em>far field</em> `g(x)`: the signed distance to
+  the tangent planes of the `k = 8` nearest samples, `g(x) = sum w_i <x - p_i, n_i> / sum w_i`
+  with `w_i = (1 - d_i^2 / d_k^2)^2` (`d_k` the distance to the k-th nearest sample, so a
+  sample entering the k nearest has weight 0 and `g` is continuous);
+- in between, `f = (1 - l) f_surface + l g` with `l = smoothstep((d - c t0) / t0)`;
+- finally `f` is replaced by `max(f, d(x) - D)`, `D = diag / 2 + (c + 1) t0` the
+  <em>closing distance</em> (`diag` the samples' bounding box diagonal). No point inside a
+  closed surface is that far from the samples, so this changes no sign there; for an open
+  surface it closes the far-field continuation of the border at distance `D` from the data,
+  so that the zero set never reaches `bounding_sphere()` (where Surface_mesher may refine
+  forever and Mesh_3 cuts the surface open).
+
+`g` is a first-order signed distance (positive outside for consistently oriented normals):
+far from a closed surface `f` has no zero crossing ("ghost" components), is positive outside
+the data and negative inside, so both meshers' seed searches terminate, and the expensive
+surface evaluation is skipped where it is not used. Far from the border of an <em>open</em>
+surface, `g` continues the surface by the tangent planes of its border samples; the
+reconstruction functions remove those triangles (see `nlpss_surface_reconstruction_delaunay()`).
+
+<b>Copies and threads.</b> All state (a copy of the surface, itself a shared pointer, the
+inner point and an evaluation counter) is held by a `std::shared_ptr`: copies are cheap and
+share it, as the meshers require. `operator()` and every const member function are thread
+safe (the counter is atomic), as parallel Mesh_3 requires.
+
+\cgalModels `ImplicitFunction`
+
+\tparam Surface `Non_local_point_set_surface_3` or a model of `LocalPointSetSurface_3`
+(`APSS_surface_3`, ...): a type with `Geom_traits`, `evaluate(const NLPSS::Vector3&)`,
+`samples()` and `t0()` or `scale()`.
+*/
+template <class Surface>
+class Point_set_surface_implicit_function_3
+{
+public:
+  using Surface_type = Surface;
+  using Geom_traits = typename Surface::Geom_traits;
+  using FT = typename Geom_traits::FT;
+  using Point = typename Geom_traits::Point_3;
+  using Point_3 = Point;
+  using Vector = typename Geom_traits::Vector_3;
+  using Sphere = typename Geom_traits::Sphere_3;
+  using Vector3 = NLPSS::Vector3;
+
+  /// Where a point lies with respect to the data (see the class documentation).
+  enum Region { NEAR_DATA = 0, BLEND = 1, FAR_FIELD = 2 };
+
+  /*!
+  Wraps `surface` (copied; the copy shares the samples). Computes the inner point eagerly
+  (a few hundred evaluations of the surface).
+  \param data_radius_factor `c`: the surface's own function is used up to `c t0` from the
+  nearest sample; must be positive.
+  \throws NLPSS::Invalid_parameter if `c` is not positive.
+  */
+  explicit Point_set_surface_implicit_function_3(const Surface& surface, double data_radius_factor = 2.0)
+    : m(std::make_shared<State>(surface, data_radius_factor))
+  {
+    m->compute_inner_point();
+  }
+
+  // ---- ImplicitFunction -------------------------------------------------------------
+  /// f(p): negative inside, positive outside, zero on the surface.
+  FT operator()(const Point& p) const { return FT(value(to_vector3(p))); }
+
+  /// f(x) on Eigen vectors.
+  double value(const Vector3& x) const
+  {
+    m->evaluations.fetch_add(1, std::memory_order_relaxed);
+    return m->value(x);
+  }
+
+  /// Gradient of f by central differences (step `1e-3 t0`).
+  Vector gradient(const Point& p) const
+  {
+    const Vector3 g = gradient(to_vector3(p));
+    return Vector(g.x(), g.y(), g.z());
+  }
+  Vector3 gradient(const Vector3& x) const
+  {
+    const double h = 1e-3 * m->t0;
+    Vector3 g;
+    for (int a = 0; a < 3; ++a) {
+      Vector3 xp = x, xm = x;
+      xp[a] += h;
+      xm[a] -= h;
+      g[a] = (value(xp) - value(xm)) / (2 * h);
+    }
+    return g;
+  }
+
+  /// The unit outward normal at p: the normalised gradient (the surface's primitive normal,
+  /// or the nearest sample's normal, where the gradient vanishes).
+  Vector normal(const Point& p) const
+  {
+    const Vector3 n = unit_normal(to_vector3(p));
+    return Vector(n.x(), n.y(), n.z());
+  }
+  Vector3 unit_normal(const Vector3& x) const
+  {
+    const Vector3 g = gradient(x);
+    const double len = g.norm();
+    if (len > 1e-12 && std::isfinite(len)) return g / len;
+    if (m->region(x) != FAR_FIELD) {
+      const Vector3 n = m->surface.evaluate(x).normal;
+      if (n.allFinite() && n.norm() > 0) return n.normalized();
+    }
+    return m->samples().normal(m->samples().nearest(x).first);
+  }
+
+  /*!
+  A sphere strictly enclosing the zero set and the region f < 0: centred at the centre of the
+  samples' bounding box, of radius `diag / 2 + D + t0 = diag + (c + 2) t0` (`D` the closing
+  distance). For Poisson it is the bounding sphere of its triangulation.
+  */
+  Sphere bounding_sphere() const
+  {
+    const Vector3 c = 0.5 * (m->samples().bbox_min() + m->samples().bbox_max());
+    const double r = 0.5 * m->samples().bbox_diagonal() + closing_distance() + m->t0;
+    return Sphere(to_point(c), FT(r * r));
+  }
+
+  /*!
+  A point where f < 0, as deep as was found: the minimum of f over the candidates
+  p_i - delta n_i (about 64 samples spread over the input, delta = 1, 2, 4, ..., 64 spacings,
+  up to the bounding radius). For Poisson it is the "sink", the minimum of f.
+  \throws NLPSS::Invalid_point_set if no candidate has f < 0 (no inside: inconsistently
+  oriented normals).
+  */
+  Point get_inner_point() const { return to_point(m->inner); }
+  /// f at `get_inner_point()` (negative).
+  double inner_value() const { return m->inner_value; }
+
+  // ---- access -------------------------------------------------------------------------
+  const Surface& surface() const { return m->surface; }
+  const PSS_sample_set_3& samples() const { return m->samples(); }
+  /// The reference scale t0.
+  double t0() const { return m->t0; }
+  /// `c`: see the class documentation.
+  double data_radius_factor() const { return m->c; }
+  /// `D = diag / 2 + (c + 1) t0`: f >= d(x) - D (see the class documentation).
+  double closing_distance() const { return m->closing; }
+  /// Distance from x to the nearest sample.
+  double distance_to_data(const Vector3& x) const { return std::sqrt(m->samples().nearest(x).second); }
+  double distance_to_data(const Point& p) const { return distance_to_data(to_vector3(p)); }
+  Region region(const Point& p) const { return m->region(to_vector3(p)); }
+  /// The far field g(x) alone.
+  double far_field(const Vector3& x) const { return m->far_field(x); }
+  /// Number of calls of `operator()` / `value()` so far, over all copies and threads.
+  std::size_t number_of_evaluations() const { return m->evaluations.load(std::memory_order_relaxed); }
+  void reset_number_of_evaluations() const { m->evaluations.store(0, std::memory_order_relaxed); }
+
+  static Vector3 to_vector3(const Point& p)
+  { return Vector3(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())); }
+  static Point to_point(const Vector3& v) { return Point(FT(v.x()), FT(v.y()), FT(v.z())); }
+
+private:
+  struct State
+  {
+    Surface surface;
+    double t0 = 0, c = 2, closing = 0;
+    Vector3 inner = Vector3::Zero();
+    double inner_value = 0;
+    mutable std::atomic<std::size_t> evaluations{0};
+    static constexpr std::size_t far_k = 8;
+
+    State(const Surface& s, double cf) : surface(s), t0(NLPSS::internal::reference_scale(s)), c(cf)
+    {
+      if (!(cf > 0) || !std::isfinite(cf)) throw NLPSS::Invalid_parameter("data_radius_factor must be positive");
+      if (!(t0 > 0)) throw NLPSS::Invalid_parameter("the surface's reference scale must be positive");
+      closing = 0.5 * samples().bbox_diagonal() + (c + 1) * t0;
+    }
+
+    const PSS_sample_set_3& samples() const { return surface.samples(); }
+
+    Region region(const Vector3& x) const
+    {
+      const double d = std::sqrt(samples().nearest(x).second);
+      return d <= c * t0 ? NEAR_DATA : (d >= (c + 1) * t0 ? FAR_FIELD : BLEND);
+    }
+
+    double far_field(const Vector3& x) const
+    {
+      thread_local std::vector<NLPSS::Neighbor> nb;
+      samples().k_nearest(x, far_k, nb);
+      const double dk2 = nb.back().second;
+      double sw = 0, sv = 0;
+      for (const auto& q : nb) {
+        const double a = dk2 > 0 ? 1 - q.second / dk2 : 0;
+        const double w = a * a;
+        sw += w;
+        sv += w * (x - samples().point(q.first)).dot(samples().normal(q.first));
+      }
+      if (!(sw > 0)) {  // all k samples equidistant: the nearest one's plane
+        const auto& q = nb.front();
+        return (x - samples().point(q.first)).dot(samples().normal(q.first));
+      }
+      return sv / sw;
+    }
+
+    double value(const Vector3& x) const
+    {
+      const double d = std::sqrt(samples().nearest(x).second);
+      const double l = NLPSS::internal::smoothstep((d - c * t0) / t0);
+      double f = 0;
+      if (l < 1) {
+        const double fs = surface.evaluate(x).value;
+        f = std::isfinite(fs) ? fs : far_field(x);
+        if (l > 0) f = (1 - l) * f + l * far_field(x);
+      } else {
+        f = far_field(x);
+      }
+      return (std::max)(f, d - closing);
+    }
+
+    void compute_inner_point()
+    {
+      const PSS_sample_set_3& S = samples();
+      const double s = S.average_spacing();
+      const double rmax = S.bbox_diagonal();
+      const std::size_t n = S.size();
+      const std::size_t count = (std::min<std::size_t>)(64, n);
+      double best = std::numeric_limits<double>::infinity();
+      Vector3 arg = S.centroid();
+      // The centroid first (the deepest point of many closed shapes).
+      {
+        const double f = value(arg);
+        if (f < best) best = f;
+      }
+      for (std::size_t k = 0; k < count; ++k) {
+        const std::size_t i = (k * n) / count;
+        for (double delta = s; delta <= 64 * s && delta <= rmax; delta *= 2) {
+          const Vector3 x = S.point(i) - delta * S.normal(i);
+          const double f = value(x);
+          if (f < best) { best = f; arg = x; }
+        }
+      }
+      if (!(best < 0))
+        throw NLPSS::Invalid_point_set("no point with f < 0 found: are the normals consistently oriented?");
+      inner = arg;
+      inner_value = best;
+    }
+  };
+
+  std::shared_ptr<State> m;
+};
+
+/// Makes the implicit function of `surface` (see `Point_set_surface_implicit_function_3`).
+template <class Surface>
+Point_set_surface_implicit_function_3<Surface>
+make_point_set_surface_implicit_function_3(const Surface& surface, double data_radius_factor = 2.0)
+{
+  return Point_set_surface_implicit_function_3<Surface>(surface, data_radius_factor);
+}
+
+} // namespace CGAL
+
+#endif // CGAL_POINT_SET_SURFACE_IMPLICIT_FUNCTION_3_H

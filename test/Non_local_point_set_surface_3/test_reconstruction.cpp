@@ -1,0 +1,461 @@
+// Copyright (c) 2026 The NLPSS package authors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// Reconstruction (issue 4): the implicit function adaptor, both meshers, ground truth.
+// Inputs are small (a few thousand samples, coarse criteria) so that each test takes seconds.
+#include <CGAL/nlpss_surface_reconstruction_delaunay.h>
+#include <CGAL/Point_set_surface_implicit_function_3.h>
+#include <CGAL/APSS_surface_3.h>
+#include <CGAL/Non_local_point_set_surface_3.h>
+
+#include <CGAL/Polyhedron_3.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Polygon_mesh_processing/orientation.h>
+#include <CGAL/Polygon_mesh_processing/repair.h>
+#include <CGAL/boost/graph/helpers.h>
+
+#include <gtest/gtest.h>
+#include <nlpss_test_shapes.h>
+
+#ifdef CGAL_LINKED_WITH_TBB
+#include <tbb/parallel_for.h>
+#endif
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstdio>
+
+using namespace nlpss_test;
+using CGAL::NLPSS::Length;
+using CGAL::NLPSS::Vector3;
+using Samples = std::shared_ptr<const CGAL::PSS_sample_set_3>;
+using APSS = CGAL::APSS_surface_3<K>;
+using NLPSS_surface = CGAL::Non_local_point_set_surface_3<K>;
+using Function = CGAL::Point_set_surface_implicit_function_3<APSS>;
+using SM = CGAL::Surface_mesh<Point>;
+using Polyhedron = CGAL::Polyhedron_3<K>;
+namespace NP = CGAL::NLPSS::parameters;
+namespace PMP = CGAL::Polygon_mesh_processing;
+using CGAL::NLPSS::Mesher;
+using CGAL::NLPSS::Reconstruction_report;
+
+namespace {
+
+double now()
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+struct Input
+{
+  Mesh mesh;
+  double diag = 0;
+  Point_list points;
+  Samples samples;
+};
+
+// Noisy samples (sigma = 0.5% of the bbox diagonal) with jet normals.
+Input make_input(const std::string& shape, std::size_t n, double sigma_rel = 0.005, std::uint64_t seed = 1)
+{
+  Input in;
+  in.mesh = make_shape(shape);
+  in.diag = bbox_diagonal(in.mesh);
+  in.points = sample(in.mesh, n, sigma_rel * in.diag, seed);
+  in.samples = std::make_shared<const CGAL::PSS_sample_set_3>(in.points, np());
+  return in;
+}
+
+// Triangles of a face graph.
+template <class FG>
+std::vector<K::Triangle_3> triangles_of(const FG& g)
+{
+  std::vector<K::Triangle_3> t;
+  for (auto f : faces(g)) {
+    std::vector<Point> p;
+    for (auto v : vertices_around_face(halfedge(f, g), g)) p.push_back(get(CGAL::vertex_point, g, v));
+    t.emplace_back(p[0], p[1], p[2]);
+  }
+  return t;
+}
+
+struct Mesh_errors { double hausdorff = 0, rms = 0, to_truth_max = 0, from_truth_max = 0; };
+
+// Two-sided distances between a mesh and the true surface, relative to the bbox diagonal.
+// Mesh -> truth over the vertices and 3 points per face; truth -> mesh over the truth's vertices.
+template <class FG>
+Mesh_errors compare(const FG& g, const Input& in)
+{
+  const Ground_truth gt(in.mesh);
+  std::vector<Point> pts;
+  const auto tris = triangles_of(g);
+  for (const auto& t : tris) {
+    pts.push_back(t[0]);
+    pts.push_back(CGAL::centroid(t));
+    pts.push_back(CGAL::barycenter(t[0], 0.6, t[1], 0.2, t[2], 0.2));
+    pts.push_back(CGAL::barycenter(t[0], 0.2, t[1], 0.6, t[2], 0.2));
+  }
+  Mesh_errors e;
+  double s2 = 0;
+  for (const auto& p : pts) {
+    const double d = gt.distance(p);
+    s2 += d * d;
+    e.to_truth_max = (std::max)(e.to_truth_max, d);
+  }
+  e.rms = std::sqrt(s2 / pts.size()) / in.diag;
+  using Prim = CGAL::AABB_triangle_primitive<K, std::vector<K::Triangle_3>::const_iterator>;
+  CGAL::AABB_tree<CGAL::AABB_traits<K, Prim>> tree(tris.begin(), tris.end());
+  tree.accelerate_distance_queries();
+  for (std::size_t i = 0; i < in.mesh.vertices.size(); i += 3)
+    e.from_truth_max = (std::max)(e.from_truth_max, std::sqrt(tree.squared_distance(in.mesh.vertices[i])));
+  e.to_truth_max /= in.diag;
+  e.from_truth_max /= in.diag;
+  e.hausdorff = (std::max)(e.to_truth_max, e.from_truth_max);
+  return e;
+}
+
+template <class FG>
+int euler_characteristic(const FG& g)
+{
+  return int(num_vertices(g)) - int(num_edges(g)) + int(num_faces(g));
+}
+
+// Closed, valid, 2-manifold (no non-manifold vertex), outward, without self-intersection.
+template <class FG>
+void expect_closed_manifold(const FG& g, int euler)
+{
+  EXPECT_TRUE(CGAL::is_valid_polygon_mesh(g));
+  EXPECT_TRUE(CGAL::is_triangle_mesh(g));
+  EXPECT_TRUE(CGAL::is_closed(g));
+  FG copy = g;
+  EXPECT_EQ(PMP::duplicate_non_manifold_vertices(copy), 0u);
+  EXPECT_TRUE(PMP::is_outward_oriented(g));
+  EXPECT_FALSE(PMP::does_self_intersect(g));
+  EXPECT_EQ(euler_characteristic(g), euler);
+}
+
+void print(const char* what, const Reconstruction_report& r, const Mesh_errors& e)
+{
+  std::printf("%-34s V=%5zu F=%5zu evals=%8zu build %.2fs mesh %.2fs normals %.2fs | Hausdorff %.3f%% RMS %.4f%% of diag\n",
+              what, r.number_of_vertices, r.number_of_faces, r.evaluations, r.build_seconds, r.mesh_seconds,
+              r.normal_seconds, 100 * e.hausdorff, 100 * e.rms);
+}
+
+} // namespace
+
+// ---- the implicit function ----------------------------------------------------------------
+
+TEST(ReconstructionFunction, SignsInnerPointBoundingSphereAndFarField)
+{
+  const Input in = make_input("sphere", 3000);
+  const APSS apss(in.samples, Length::spacings(4));
+  const Function f(apss);
+  // Inner point: f < 0, inside the unit sphere.
+  const Point inner = f.get_inner_point();
+  EXPECT_LT(f(inner), 0);
+  EXPECT_LT(std::sqrt(CGAL::squared_distance(inner, Point(0, 0, 0))), 1.0);
+  // Bounding sphere encloses the data, with margin; f > 0 on it.
+  const auto bs = f.bounding_sphere();
+  const double R = std::sqrt(bs.squared_radius());
+  for (const auto& p : in.points) EXPECT_LT(std::sqrt(CGAL::squared_distance(p.first, bs.center())), R);
+  Rng rng(5);
+  for (int i = 0; i < 200; ++i) {
+    Vector3 d(rng.gaussian(), rng.gaussian(), rng.gaussian());
+    d.normalize();
+    // Along rays from the centre: negative inside, one sign change, positive outside.
+    int changes = 0;
+    double prev = f(Point(0, 0, 0));
+    EXPECT_LT(prev, 0);
+    for (int k = 1; k <= 200; ++k) {
+      const double r = 5.0 * k / 200;
+      const double v = f(Point(r * d.x(), r * d.y(), r * d.z()));
+      ASSERT_TRUE(std::isfinite(v));
+      if ((v < 0) != (prev < 0)) ++changes;
+      prev = v;
+    }
+    EXPECT_EQ(changes, 1) << "ray " << i;
+    EXPECT_GT(prev, 0);
+  }
+  // Far from the data: the far field, ~ the signed distance.
+  EXPECT_EQ(f.region(Point(10, 0, 0)), Function::FAR_FIELD);
+  EXPECT_NEAR(CGAL::to_double(f(Point(10, 0, 0))), 9.0, 0.3);
+  EXPECT_EQ(f.region(Point(1, 0, 0)), Function::NEAR_DATA);
+  // Continuity across the blend band: no jump larger than what the slope allows.
+  double last = f(Point(1, 0, 0));
+  const double t0 = f.t0();
+  for (int k = 1; k <= 400; ++k) {
+    const double r = 1 + 5 * t0 * k / 400.0;
+    const double v = f(Point(r, 0, 0));
+    EXPECT_LT(std::abs(v - last), 3 * (5 * t0 / 400.0)) << "r = " << r;
+    last = v;
+  }
+  // Gradient: unit outward normal on the surface.
+  const K::Vector_3 n = f.normal(Point(0, 0, 1));
+  EXPECT_GT(n.z(), 0.98);
+}
+
+TEST(ReconstructionFunction, CopiesShareStateAndCountEvaluations)
+{
+  const Input in = make_input("sphere", 2000);
+  const Function f(APSS(in.samples, Length::spacings(4)));
+  const Function g = f;  // cheap: shares the state
+  f.reset_number_of_evaluations();
+  g(Point(0, 0, 0.5));
+  f(Point(0, 0, 0.5));
+  EXPECT_EQ(f.number_of_evaluations(), 2u);
+  EXPECT_EQ(&f.surface(), &g.surface());
+  std::function<K::FT(Point)> stored = f;  // what Implicit_surface_3 does
+  EXPECT_EQ(stored(Point(0, 0, 0.5)), f(Point(0, 0, 0.5)));
+}
+
+TEST(ReconstructionFunction, ConcurrentCallsMatchSequentialApssAndNlpss)
+{
+  const Input in = make_input("torus", 2500);
+  const Function fa(APSS(in.samples, Length::spacings(4)));
+  CGAL::NLPSS::Parameters prm;
+  const NLPSS_surface nl(in.samples, prm);
+  const CGAL::Point_set_surface_implicit_function_3<NLPSS_surface> fn(nl);
+  Rng rng(11);
+  std::vector<Point> q;
+  for (int i = 0; i < 4000; ++i)
+    q.emplace_back(3 * rng.uniform() - 1.5, 3 * rng.uniform() - 1.5, 1.2 * rng.uniform() - 0.6);
+  std::vector<double> sa(q.size()), sn(q.size()), pa(q.size()), pn(q.size());
+  for (std::size_t i = 0; i < q.size(); ++i) { sa[i] = fa(q[i]); sn[i] = fn(q[i]); }
+#ifdef CGAL_LINKED_WITH_TBB
+  for (int round = 0; round < 3; ++round) {
+    tbb::parallel_for(std::size_t(0), q.size(), [&](std::size_t i) {
+      const Function fa_copy = fa;  // copies on every thread too
+      pa[i] = fa_copy(q[i]);
+      pn[i] = fn(q[i]);
+    });
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      ASSERT_EQ(sa[i], pa[i]) << i;
+      ASSERT_EQ(sn[i], pn[i]) << i;
+    }
+  }
+#else
+  GTEST_SKIP() << "TBB not available";
+#endif
+}
+
+// ---- meshing ------------------------------------------------------------------------------
+
+TEST(Reconstruction, SphereSurfaceMesherApssSurfaceMesh)
+{
+  const Input in = make_input("sphere", 3000);
+  const APSS apss(in.samples, Length::spacings(6));
+  SM mesh;
+  Reconstruction_report rep;
+  ASSERT_TRUE(CGAL::point_set_surface_reconstruction_delaunay(apss, mesh, NP::report(&rep).random_seed(1)));
+  const Mesh_errors e = compare(mesh, in);
+  print("sphere APSS Surface_mesher SM", rep, e);
+  expect_closed_manifold(mesh, 2);
+  EXPECT_TRUE(rep.closed);
+  EXPECT_EQ(rep.removed_faces, 0u);
+  EXPECT_LE(e.hausdorff, 0.01);
+  EXPECT_LE(e.rms, 0.003);
+  // Vertex normals: a "v:normal" map, unit, close to the true normals.
+  auto nm = mesh.property_map<SM::Vertex_index, K::Vector_3>("v:normal");
+  ASSERT_TRUE(nm.second);
+  double worst = 1;
+  for (auto v : vertices(mesh)) {
+    const K::Vector_3 n = nm.first[v];
+    const K::Vector_3 r = mesh.point(v) - CGAL::ORIGIN;
+    worst = (std::min)(worst, n * r / std::sqrt(r.squared_length()));
+  }
+  EXPECT_GT(worst, 0.95);
+}
+
+TEST(Reconstruction, TorusMesh3ApssPolyhedron)
+{
+  const Input in = make_input("torus", 3000);
+  const APSS apss(in.samples, Length::spacings(6));
+  Polyhedron mesh;
+  Reconstruction_report rep;
+  ASSERT_TRUE(CGAL::point_set_surface_reconstruction_delaunay(apss, mesh, NP::mesher(Mesher::mesh_3).report(&rep)));
+  const Mesh_errors e = compare(mesh, in);
+  print("torus APSS Mesh_3 Polyhedron", rep, e);
+  expect_closed_manifold(mesh, 0);
+  EXPECT_LE(e.hausdorff, 0.01);
+  EXPECT_LE(e.rms, 0.003);
+}
+
+TEST(Reconstruction, TorusSurfaceMesherApssPolyhedronWithNormalMap)
+{
+  const Input in = make_input("torus", 3000);
+  const APSS apss(in.samples, Length::spacings(6));
+  Polyhedron mesh;
+  std::map<Polyhedron::Vertex_const_handle, K::Vector_3> normals;
+  Reconstruction_report rep;
+  ASSERT_TRUE(CGAL::point_set_surface_reconstruction_delaunay(
+      apss, mesh, NP::report(&rep).vertex_normal_map(boost::make_assoc_property_map(normals))));
+  const Mesh_errors e = compare(mesh, in);
+  print("torus APSS Surface_mesher Polyh.", rep, e);
+  expect_closed_manifold(mesh, 0);
+  EXPECT_EQ(normals.size(), num_vertices(mesh));
+  EXPECT_LE(e.hausdorff, 0.01);
+  EXPECT_LE(e.rms, 0.003);
+}
+
+TEST(Reconstruction, SphereNlpssOneCallBothMeshers)
+{
+  const Input in = make_input("sphere", 2500);
+  for (Mesher m : {Mesher::surface_mesher, Mesher::mesh_3}) {
+    SM mesh;
+    Reconstruction_report rep;
+    std::vector<double> progress;
+    const std::function<bool(double)> cb = [&](double x) { progress.push_back(x); return true; };
+    ASSERT_TRUE(CGAL::nlpss_surface_reconstruction_delaunay(
+        in.points, mesh, NP::mesher(m).report(&rep).point_map(point_map()).normal_map(normal_map()).callback(cb)));
+    const Mesh_errors e = compare(mesh, in);
+    print(m == Mesher::mesh_3 ? "sphere NLPSS Mesh_3 SM" : "sphere NLPSS Surface_mesher SM", rep, e);
+    expect_closed_manifold(mesh, 2);
+    EXPECT_LE(e.hausdorff, 0.01);
+    EXPECT_LE(e.rms, 0.003);
+    ASSERT_FALSE(progress.empty());
+    EXPECT_TRUE(std::is_sorted(progress.begin(), progress.end()));
+    EXPECT_EQ(progress.back(), 1.0);
+    EXPECT_GT(progress.size(), 5u);
+  }
+}
+
+TEST(Reconstruction, ReliefNlpssAgainstApssBestScale)
+{
+  // A self-similar relief: 120 identical dimples on a sphere.
+  const Input in = make_input("dimpled_sphere", 6000, 0.003, 2);
+  const auto crit = NP::facet_radius(2.5).facet_distance(0.15).mesher(Mesher::mesh_3);
+  double best_apss = 1e9, best_t = 0;
+  for (double t : {3.0, 4.0, 6.0}) {
+    SM mesh;
+    Reconstruction_report rep;
+    ASSERT_TRUE(CGAL::point_set_surface_reconstruction_delaunay(APSS(in.samples, Length::spacings(t)), mesh,
+                                                                crit.report(&rep)));
+    const Mesh_errors e = compare(mesh, in);
+    char what[64];
+    std::snprintf(what, sizeof what, "dimpled APSS t=%g s Mesh_3", t);
+    print(what, rep, e);
+    if (e.rms < best_apss) { best_apss = e.rms; best_t = t; }
+  }
+  SM mesh;
+  Reconstruction_report rep;
+  const NLPSS_surface nl(in.samples, CGAL::NLPSS::Parameters());
+  ASSERT_TRUE(CGAL::point_set_surface_reconstruction_delaunay(nl, mesh, crit.report(&rep)));
+  const Mesh_errors e = compare(mesh, in);
+  print("dimpled NLPSS Mesh_3", rep, e);
+  std::printf("dimpled sphere: mesh RMS NLPSS %.4f%% vs APSS best (t = %g s) %.4f%% of diag (ratio %.3f)\n",
+              100 * e.rms, best_t, 100 * best_apss, e.rms / best_apss);
+  expect_closed_manifold(mesh, 2);
+  EXPECT_LE(e.hausdorff, 0.01);
+  EXPECT_LE(e.rms, 0.003);
+  EXPECT_LE(e.rms, 1.25 * best_apss);
+}
+
+TEST(Reconstruction, OpenHemisphereIsTrimmed)
+{
+  Input in;
+  in.mesh = make_shape("sphere");
+  in.diag = bbox_diagonal(in.mesh);
+  for (const auto& p : sample(in.mesh, 4000, 0.003 * in.diag, 3))
+    if (p.first.z() > 0) in.points.push_back(p);
+  in.samples = std::make_shared<const CGAL::PSS_sample_set_3>(in.points, np());
+  const APSS apss(in.samples, Length::spacings(5));
+  for (Mesher m : {Mesher::surface_mesher, Mesher::mesh_3}) {
+    SM mesh;
+    Reconstruction_report rep;
+    ASSERT_TRUE(CGAL::point_set_surface_reconstruction_delaunay(apss, mesh, NP::report(&rep).mesher(m)));
+    std::printf("hemisphere %s: V=%zu F=%zu removed %zu faces (trim distance %.3f = %.1f s), %s\n",
+                m == Mesher::mesh_3 ? "Mesh_3" : "Surface_mesher", rep.number_of_vertices, rep.number_of_faces,
+                rep.removed_faces, rep.trim_distance, rep.trim_distance / rep.spacing, rep.message.c_str());
+    EXPECT_GT(rep.removed_faces, 0u);
+    EXPECT_FALSE(rep.closed);
+    EXPECT_FALSE(CGAL::is_closed(mesh));
+    EXPECT_FALSE(rep.message.empty());
+    // No face off the data: every face centroid within the trim distance of a sample, and
+    // nothing below the equator by more than the trim distance.
+    const Function f(apss);
+    const Ground_truth gt(in.mesh);
+    double lowest = 1, worst_gt = 0;
+    for (const auto& t : triangles_of(mesh)) {
+      const Point c = CGAL::centroid(t);
+      EXPECT_LE(f.distance_to_data(c), rep.trim_distance * (1 + 1e-9));
+      lowest = (std::min)(lowest, c.z());
+      worst_gt = (std::max)(worst_gt, gt.distance(c));
+    }
+    std::printf("  lowest centroid z = %.3f, max distance to the true sphere %.3f%% of diag\n", lowest,
+                100 * worst_gt / in.diag);
+    EXPECT_GT(lowest, -rep.trim_distance);
+    EXPECT_LT(worst_gt, 0.01 * in.diag);
+    // Border present: a border cycle exists near the equator.
+    std::size_t border = 0;
+    for (auto h : halfedges(mesh)) border += CGAL::is_border(h, mesh) ? 1 : 0;
+    EXPECT_GT(border, 10u);
+  }
+}
+
+TEST(Reconstruction, Mesh3ParallelRepeatedlyValid)
+{
+  const Input in = make_input("sphere", 2500);
+  const Function f(APSS(in.samples, Length::spacings(6)));  // one function object for all runs
+  std::size_t v0 = 0;
+  for (int run = 0; run < 3; ++run) {
+    SM mesh;
+    Reconstruction_report rep;
+    ASSERT_TRUE(CGAL::point_set_surface_reconstruction_delaunay(f, mesh, NP::mesher(Mesher::mesh_3).report(&rep)));
+    expect_closed_manifold(mesh, 2);
+    const Mesh_errors e = compare(mesh, in);
+    EXPECT_LE(e.hausdorff, 0.01);
+    if (run == 0) v0 = num_vertices(mesh);
+    std::printf("Mesh_3 run %d: V=%zu (first %zu) evals %zu mesh %.2fs\n", run, rep.number_of_vertices, v0,
+                rep.evaluations, rep.mesh_seconds);
+  }
+}
+
+TEST(Reconstruction, SurfaceMesherDeterministicWithSeed)
+{
+  const Input in = make_input("torus", 2000);
+  const Function f(APSS(in.samples, Length::spacings(6)));
+  SM a, b;
+  ASSERT_TRUE(CGAL::point_set_surface_reconstruction_delaunay(f, a, NP::facet_radius(6.0).random_seed(42)));
+  CGAL::get_default_random() = CGAL::Random(7);  // disturb the global generator in between
+  ASSERT_TRUE(CGAL::point_set_surface_reconstruction_delaunay(f, b, NP::facet_radius(6.0).random_seed(42)));
+  ASSERT_EQ(num_vertices(a), num_vertices(b));
+  ASSERT_EQ(num_faces(a), num_faces(b));
+  // The same vertices (the order of the output may differ: the mesher's containers are
+  // ordered by memory addresses) and the same triangles.
+  auto sorted_triangles = [](const SM& m) {
+    std::vector<std::array<Point, 3>> t;
+    for (const auto& tr : triangles_of(m)) {
+      std::array<Point, 3> a = {tr[0], tr[1], tr[2]};
+      std::rotate(a.begin(), std::min_element(a.begin(), a.end()), a.end());  // keeps the orientation
+      t.push_back(a);
+    }
+    std::sort(t.begin(), t.end());
+    return t;
+  };
+  EXPECT_TRUE(sorted_triangles(a) == sorted_triangles(b));
+}
+
+TEST(Reconstruction, CancellationBothMeshers)
+{
+  const Input in = make_input("sphere", 2000);
+  const Function f(APSS(in.samples, Length::spacings(6)));
+  for (Mesher m : {Mesher::surface_mesher, Mesher::mesh_3}) {
+    int calls = 0;
+    const std::function<bool(double)> cb = [&](double) { return ++calls < 3; };
+    SM mesh;
+    Reconstruction_report rep;
+    EXPECT_FALSE(CGAL::point_set_surface_reconstruction_delaunay(f, mesh, NP::mesher(m).report(&rep).callback(cb)));
+    EXPECT_TRUE(rep.cancelled);
+    EXPECT_EQ(num_faces(mesh), 0u);
+    std::printf("cancelled %s after %zu evaluations, %.3fs\n", m == Mesher::mesh_3 ? "Mesh_3" : "Surface_mesher",
+                rep.evaluations, rep.mesh_seconds);
+  }
+  // During the construction of the NLPSS.
+  SM mesh;
+  Reconstruction_report rep;
+  const std::function<bool(double)> stop = [](double) { return false; };
+  EXPECT_FALSE(CGAL::nlpss_surface_reconstruction_delaunay(
+      in.points, mesh, NP::report(&rep).point_map(point_map()).normal_map(normal_map()).callback(stop)));
+  EXPECT_TRUE(rep.cancelled);
+}
