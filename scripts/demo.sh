@@ -91,7 +91,7 @@ for a, (f, t) in zip(ax, panels):
     a.set_title(t, fontsize=13)
     a.set_axis_off()
 fig.suptitle("bumpy sphere, 120 identical bumps, noise 0.5% of the diagonal: RMS distance of the samples to the true surface (% of the diagonal)", fontsize=11)
-plt.tight_layout()
+plt.tight_layout(rect=(0, 0, 1, 0.93))
 plt.savefig("demo.png", dpi=80)
 EOF
 

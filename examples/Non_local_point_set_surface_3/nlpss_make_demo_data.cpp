@@ -69,6 +69,14 @@ void write_bad_inputs(const std::string& dir)
   std::string s = xyz(nan);
   s += "nan 0 0\n";
   write_text(dir + "/nan.xyz", s);
+  {  // a binary PLY with one NaN coordinate (text readers already reject "nan" as malformed)
+    Point_set ps;
+    for (const auto& q : nan) ps.insert(Point(q[0], q[1], q[2]));
+    ps.insert(Point(std::numeric_limits<double>::quiet_NaN(), 0, 0));
+    std::ofstream os(dir + "/nan.ply", std::ios::binary);
+    CGAL::IO::set_mode(os, CGAL::IO::BINARY);
+    CGAL::IO::write_PLY(os, ps);
+  }
   std::vector<std::array<double, 3>> same(50, {1, 2, 3}), line;
   write_text(dir + "/same.xyz", xyz(same));
   for (int i = 0; i < 50; ++i) line.push_back({0.1 * i, 0.2 * i, -0.1 * i});
@@ -199,10 +207,18 @@ int main(int argc, char** argv)
       const std::string ext = files[0].substr(files[0].find_last_of('.') + 1);
       std::ofstream os(files[0], std::ios::binary);
       os.precision(17);
-      CGAL::IO::set_mode(os, ascii ? CGAL::IO::ASCII : CGAL::IO::BINARY);
-      const bool ok = ext == "ply" ? CGAL::IO::write_PLY(os, ps)
-                      : ext == "off" ? CGAL::IO::write_OFF(os, ps)
-                                     : CGAL::IO::write_XYZ(os, ps);  // .xyz, .pwn (with normals)
+      CGAL::IO::set_mode(os, ascii || ext != "ply" ? CGAL::IO::ASCII : CGAL::IO::BINARY);
+      bool ok = true;
+      if (ext == "ply") ok = CGAL::IO::write_PLY(os, ps);
+      else {  // plain text: OFF (points only), XYZ and PWN (with normals unless --no-normals)
+        if (ext == "off") os << "OFF\n" << pts.size() << " 0 0\n";
+        for (const auto& p : pts) {
+          os << p.first;
+          if (normals && ext != "off") os << " " << p.second;
+          os << "\n";
+        }
+        ok = bool(os);
+      }
       if (!ok) return 1;
       std::cerr << "nlpss_make_demo_data: " << n << " samples of " << shape << ", sigma " << sigma_percent
                 << "% of the diagonal (" << sigma_percent / 100 * diag << "), seed " << seed << " -> " << files[0] << "\n";

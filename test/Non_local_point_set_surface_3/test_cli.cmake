@@ -112,7 +112,7 @@ run(out_not_ply 2 REGEX "must be a .ply" NO_OUTPUT o.xyz ARGS smooth small.ply o
 run(out_is_input 2 REGEX "is the input file" ARGS smooth small.ply small.ply --force)
 
 # ---- every subcommand ---------------------------------------------------------------------
-run(info 0 REGEX "samples: +600.*average spacing s.*noise estimate.*h:" ARGS info small.ply)
+run(info 0 REGEX "samples: +600.*average spacing s.*h: .*noise estimate" ARGS info small.ply)
 run(info_local 0 REGEX "samples: +600" ARGS info small.ply --local --operator rimls)
 run(info_estimates_normals 0 REGEX "no normals: estimating them" ARGS info nonormals.ply)
 foreach(f small.xyz small.pwn small.off small_ascii.ply plane.ply)
@@ -165,7 +165,8 @@ run(empty_xyz 1 REGEX "is empty" NO_OUTPUT o.ply ARGS smooth empty.xyz o.ply)
 run(empty_ply 1 REGEX "is empty" NO_OUTPUT o.ply ARGS smooth empty.ply o.ply)
 run(one_point 1 REGEX "1 samples, at least 8" NO_OUTPUT o.ply ARGS smooth one.xyz o.ply)
 run(three_points 1 REGEX "3 samples, at least 8" NO_OUTPUT o.ply ARGS smooth three.xyz o.ply)
-run(nan 1 REGEX "NaN or infinite coordinate" NO_OUTPUT o.ply ARGS smooth nan.xyz o.ply)
+run(nan_binary_ply 1 REGEX "NaN or infinite coordinate" NO_OUTPUT o.ply ARGS smooth nan.ply o.ply)
+run(nan_text 1 REGEX "nan.xyz': malformed" NO_OUTPUT o.ply ARGS smooth nan.xyz o.ply)
 run(all_one_point 1 REGEX "all samples are at one point" NO_OUTPUT o.ply ARGS smooth same.xyz o.ply)
 run(collinear 1 REGEX "all samples lie on one line" NO_OUTPUT o.ply ARGS smooth collinear.xyz o.ply)
 run(truncated_binary_ply 1 REGEX "malformed or truncated|malformed" NO_OUTPUT o.ply ARGS smooth truncated.ply o.ply)
@@ -186,6 +187,21 @@ file(READ "${WORK}/existing.ply" kept)
 if(NOT kept STREQUAL "keep me")
   message(STATUS "FAIL  existing.ply was modified")
   math(EXPR FAILURES "${FAILURES} + 1")
+endif()
+
+# Ctrl-C: exit 130, nothing written (SIGINT after 2 s of a run of about 20 s).
+find_program(TIMEOUT timeout)
+if(TIMEOUT)
+  gen(sample big.ply --shape bumpy_sphere --n 20000 --seed 6)
+  execute_process(COMMAND ${TIMEOUT} --preserve-status -s INT 2 ${NLPSS} smooth big.ply big_out.ply
+                  WORKING_DIRECTORY "${WORK}" RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
+  math(EXPR COUNT "${COUNT} + 1")
+  if(NOT rc EQUAL 130 OR EXISTS "${WORK}/big_out.ply" OR NOT err MATCHES "interrupted")
+    message(STATUS "FAIL  sigint: exit ${rc}, expected 130 and no output; stderr: ${err}")
+    math(EXPR FAILURES "${FAILURES} + 1")
+  else()
+    message(STATUS "ok    sigint")
+  endif()
 endif()
 
 # No temporary file left behind, the input unchanged.
