@@ -10,7 +10,7 @@ cd "$(dirname "$0")/.."
 ROOT=$(pwd)
 case "${1:-}" in -h|--help) sed -n 2,7p "$0"; exit 0 ;; "") ;; *) echo "unknown option $1" >&2; exit 2 ;; esac
 
-PKGS="cmake g++ make libcgal-dev libeigen3-dev libtbb-dev libboost-dev libnanoflann-dev ccache f3d xvfb xauth python3 python3-matplotlib"
+PKGS="cmake g++ make libcgal-dev libeigen3-dev libtbb-dev libboost-dev libnanoflann-dev ccache f3d xvfb xauth libgl1-mesa-dri python3 python3-matplotlib"
 missing=()
 for p in $PKGS; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 if [ ${#missing[@]} -gt 0 ]; then

@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <optional>
 #include <stdexcept>
@@ -259,7 +260,14 @@ inline Options parse(int argc, char** argv)
   if (want == 2) o.out = positional[1];
   if (o.command == "enhance" && !o.beta) throw Usage_error("enhance needs --beta B");
   if (!o.local && o.t0 && o.t1 && o.t0->in_spacing_units == o.t1->in_spacing_units && !(o.t1->value < o.t0->value))
-    throw Usage_error("t1 must be smaller than t0 (t1 = " + std::to_string(o.t1->value) + ", t0 = " + std::to_string(o.t0->value) + ")");
+  {
+    auto str = [](const CGAL::NLPSS::Length& l) {
+      char b[64];
+      std::snprintf(b, sizeof b, "%g%s", l.value, l.in_spacing_units ? "x" : "");
+      return std::string(b);
+    };
+    throw Usage_error("t1 must be smaller than t0 (t1 = " + str(*o.t1) + ", t0 = " + str(*o.t0) + ")");
+  }
   if (o.command == "info" && !o.render.empty()) throw Usage_error("info writes no file to render");
   return o;
 }
