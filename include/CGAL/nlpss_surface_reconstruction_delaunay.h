@@ -407,6 +407,7 @@ bool mesh_implicit_function(const Function& f, PolygonMesh& out, const NP& np, d
   rep.number_of_faces = tmp.number_of_faces();
   rep.closed = CGAL::is_closed(tmp);
   rep.success = true;
+  if (cv.callback) cv.callback(1.0);
   if (rep.removed_faces > 0)
     rep.message = std::to_string(rep.removed_faces) + " faces farther than " + std::to_string(rep.trim_distance) +
                   " from every sample removed (open surface)";
@@ -525,7 +526,6 @@ bool nlpss_surface_reconstruction_delaunay(const PointRange& points, PolygonMesh
     }
     const bool ok = NLPSS::internal::mesh_implicit_function(f, out, np, 0.4, rep);
     rep.build_seconds = build;
-    if (ok && cv.callback) cv.callback(1.0);
     return ok;
   } catch (const NLPSS::Operation_cancelled&) {
     rep.cancelled = true;
