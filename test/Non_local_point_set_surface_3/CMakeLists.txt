@@ -10,14 +10,36 @@ include(GoogleTest)
 
 set(NLPSS_SHARED_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../../../shared/data" CACHE PATH "third-party data sets")
 
+# nlpss_test(NAME SOURCES... [LABELS labels...]): "core" marks the small tests that
+# `scripts/test.sh --sanitize` also runs under ASan and UBSan.
 function(nlpss_test name)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(T "" "" "LABELS" ${ARGN})
+  add_executable(${name} ${T_UNPARSED_ARGUMENTS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(${name} PRIVATE CGAL::Non_local_point_set_surface_3 GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE NLPSS_SHARED_DATA="${NLPSS_SHARED_DATA}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  set(props TIMEOUT 600)
+  if(T_LABELS)
+    list(APPEND props LABELS "${T_LABELS}")
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
 endfunction()
 
-nlpss_test(test_local_models test_local_models.cpp)
+nlpss_test(test_local_models test_local_models.cpp LABELS core)
 nlpss_test(test_nlpss test_nlpss.cpp)
 nlpss_test(test_reconstruction test_reconstruction.cpp)
+
+# Reliability (issue 8): the bad-input catalogue data/bad_input/ (doc/.../bad_input.md), the
+# 2 t0 bound with outliers, determinism across runs and threads; the driver on the catalogue.
+nlpss_test(test_reliability test_reliability.cpp LABELS core)
+target_compile_definitions(test_reliability PRIVATE NLPSS_BAD_INPUT_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/bad_input")
+if(TARGET nlpss)
+  add_test(NAME nlpss_cli_bad_input
+           COMMAND ${CMAKE_COMMAND} -DNLPSS=$<TARGET_FILE:nlpss> -DCATALOGUE=${CMAKE_CURRENT_SOURCE_DIR}/data/bad_input
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_bad_input -P ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_bad_input.cmake)
+  set_tests_properties(nlpss_cli_bad_input PROPERTIES LABELS cli TIMEOUT 300)
+endif()
+option(NLPSS_BUILD_FUZZER "Build the libFuzzer target (clang only; see scripts/test.sh --fuzz)" OFF)
+if(NLPSS_BUILD_FUZZER)
+  add_subdirectory(fuzz)
+endif()

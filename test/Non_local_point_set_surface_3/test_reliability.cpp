@@ -1,0 +1,303 @@
+// Copyright (c) 2026 The NLPSS package authors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// Reliability tests of the library (ctest label "core", small inputs, also run under ASan and
+// UBSan by `scripts/test.sh --sanitize`):
+//  - the bad-input catalogue data/bad_input/ read with CGAL::IO::read_points: a clean rejection
+//    (the reader fails, or PSS_sample_set_3 throws Invalid_point_set with a clear message) or a
+//    correct result (relative tolerances at 1e12 and 1e-12); the table of what each file gets
+//    is doc/Non_local_point_set_surface_3/bad_input.md;
+//  - no filtered point farther than 2 t0 from the input, on every test shape with outliers;
+//  - filtering, enhancement and outlier scores bit-identical across runs and across 1 and 2
+//    TBB threads. (Concurrent evaluation of one implicit function object from all TBB threads
+//    against sequential evaluation is test_reconstruction's
+//    ReconstructionFunction.ConcurrentCallsMatchSequentialApssAndNlpss.)
+#include <CGAL/Non_local_point_set_surface_3.h>
+#include <CGAL/nlpss_point_set_processing.h>
+#include <CGAL/point_set_surface_projection.h>
+#include <CGAL/IO/read_points.h>
+
+#include <gtest/gtest.h>
+#include <nlpss_test_shapes.h>
+#include <nlpss_fuzz_body.h>
+
+#ifdef CGAL_LINKED_WITH_TBB
+#include <tbb/global_control.h>
+#endif
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#ifndef NLPSS_BAD_INPUT_DIR
+#define NLPSS_BAD_INPUT_DIR "data/bad_input"
+#endif
+
+using namespace nlpss_test;
+using CGAL::NLPSS::Length;
+using CGAL::NLPSS::Parameters;
+using CGAL::NLPSS::Vector3;
+using Samples = std::shared_ptr<const CGAL::PSS_sample_set_3>;
+using APSS = CGAL::APSS_surface_3<K>;
+using NLPSS = CGAL::Non_local_point_set_surface_3<K>;
+
+namespace {
+
+enum class Expect { read_fails, invalid_point_set, valid };
+
+struct Case
+{
+  const char* file;
+  Expect expect;
+  const char* message;  // substring of Invalid_point_set::what(), or of nothing
+  // valid cases: the true surface, a sphere (centre 0, radius R) or the plane z = z0
+  enum Shape { none, sphere, plane } shape = none;
+  double size = 0;       // R or z0
+  std::size_t count = 0; // expected number of samples read
+};
+
+const std::vector<Case>& catalogue()
+{
+  static const std::vector<Case> c = {
+      {"does_not_exist.ply", Expect::read_fails, ""},
+      {"empty.ply", Expect::invalid_point_set, "0 samples given, at least 8"},
+      {"empty.xyz", Expect::invalid_point_set, "0 samples given, at least 8"},
+      {"header_only.ply", Expect::invalid_point_set, "0 samples given, at least 8"},
+      {"one_point.xyz", Expect::invalid_point_set, "1 samples given, at least 8"},
+      {"two_points.xyz", Expect::invalid_point_set, "2 samples given, at least 8"},
+      {"three_points.xyz", Expect::invalid_point_set, "3 samples given, at least 8"},
+      {"nan.xyz", Expect::read_fails, ""},
+      {"inf.xyz", Expect::read_fails, ""},
+      {"nan.ply", Expect::invalid_point_set, "sample 50 has a NaN or infinite coordinate"},
+      {"inf.ply", Expect::invalid_point_set, "sample 25 has a NaN or infinite coordinate"},
+      {"same_point.xyz", Expect::invalid_point_set, "all samples are at one point"},
+      {"collinear.xyz", Expect::invalid_point_set, "all samples lie on one line"},
+      {"truncated_binary.ply", Expect::read_fails, ""},
+      {"lying_header.ply", Expect::read_fails, ""},
+      {"random_bytes.ply", Expect::read_fails, ""},
+      {"random_bytes.xyz", Expect::read_fails, ""},
+      {"random_bytes.off", Expect::read_fails, ""},
+      {"zero_normals.ply", Expect::invalid_point_set, "sample 0 has a zero, NaN or infinite normal"},
+      {"coplanar.ply", Expect::valid, "", Case::plane, 0.5, 400},
+      {"partly_duplicated.ply", Expect::valid, "", Case::sphere, 1.0, 450},
+      {"lying_header_short.ply", Expect::valid, "", Case::sphere, 1.0, 40},
+      {"sphere_1e12.ply", Expect::valid, "", Case::sphere, 1e12, 300},
+      {"sphere_1e-12.ply", Expect::valid, "", Case::sphere, 1e-12, 300},
+  };
+  return c;
+}
+
+// CGAL's readers print diagnostics on std::cerr; keep them out of the test log.
+struct Silence_cerr
+{
+  std::stringstream sink;
+  std::streambuf* old;
+  Silence_cerr() : old(std::cerr.rdbuf(sink.rdbuf())) {}
+  ~Silence_cerr() { std::cerr.rdbuf(old); }
+};
+
+bool read(const std::string& path, Point_list& pts)
+{
+  Silence_cerr quiet;
+  try {
+    return CGAL::IO::read_points(path, std::back_inserter(pts), np());
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+double nearest_distance(const CGAL::PSS_sample_set_3& s, const Point& p)
+{
+  return std::sqrt(s.nearest(Vector3(p.x(), p.y(), p.z())).second);
+}
+
+// Filtering keeps every point finite and within 2 t0 of the input.
+void expect_bounded(const NLPSS& nl, const Point_list& filtered, const std::string& what)
+{
+  const double bound = 2 * nl.t0();
+  double worst = 0;
+  for (const auto& p : filtered) {
+    ASSERT_TRUE(std::isfinite(p.first.x()) && std::isfinite(p.first.y()) && std::isfinite(p.first.z())) << what;
+    ASSERT_TRUE(std::isfinite(p.second.x()) && std::isfinite(p.second.y()) && std::isfinite(p.second.z())) << what;
+    worst = (std::max)(worst, nearest_distance(nl.samples(), p.first));
+  }
+  EXPECT_LE(worst, bound) << what << ": a filtered point is " << worst / nl.t0() << " t0 from the input";
+}
+
+} // namespace
+
+TEST(BadInput, EveryCatalogueFileGetsACleanErrorOrACorrectResult)
+{
+  for (const Case& c : catalogue()) {
+    SCOPED_TRACE(c.file);
+    const std::string path = std::string(NLPSS_BAD_INPUT_DIR) + "/" + c.file;
+    Point_list pts;
+    const bool ok = read(path, pts);
+    if (c.expect == Expect::read_fails) {
+      EXPECT_FALSE(ok) << "read " << pts.size() << " points";
+      continue;
+    }
+    ASSERT_TRUE(ok);
+    if (c.expect == Expect::invalid_point_set) {
+      try {
+        CGAL::PSS_sample_set_3 s(pts, np());
+        ADD_FAILURE() << "accepted " << pts.size() << " samples";
+      } catch (const CGAL::NLPSS::Invalid_point_set& e) {
+        EXPECT_NE(std::string(e.what()).find(c.message), std::string::npos) << e.what();
+      }
+      continue;
+    }
+    ASSERT_EQ(pts.size(), c.count);
+    const Samples s = std::make_shared<const CGAL::PSS_sample_set_3>(pts, np());
+    const double scale = c.shape == Case::sphere ? c.size : s->bbox_diagonal();
+    auto error = [&](const Point& p) {
+      return c.shape == Case::sphere ? std::abs(std::sqrt(CGAL::to_double((p - CGAL::ORIGIN).squared_length())) - c.size) / scale
+                                     : std::abs(p.z() - c.size) / scale;
+    };
+    // The local model and the NLPSS filtering both stay on the true surface (relative error).
+    Point_list local = pts;
+    CGAL::project_onto_point_set_surface<CGAL::Parallel_tag>(local, APSS(s, Length::spacings(6)), np());
+    Point_list filtered = pts;
+    const NLPSS nl(s, Parameters());
+    ASSERT_TRUE(CGAL::nlpss_smooth_point_set<CGAL::Parallel_tag>(filtered, nl, np()));
+    expect_bounded(nl, filtered, c.file);
+    double worst_local = 0, worst_nl = 0;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      worst_local = (std::max)(worst_local, error(local[i].first));
+      worst_nl = (std::max)(worst_nl, error(filtered[i].first));
+    }
+    EXPECT_LT(worst_local, 1e-6) << "APSS";
+    EXPECT_LT(worst_nl, 1e-6) << "NLPSS";
+    EXPECT_TRUE(std::isfinite(nl.h()) && nl.h() > 0);
+  }
+}
+
+TEST(BadInput, FilteredPointsStayWithinTwoT0OnEveryShapeWithOutliers)
+{
+  for (const char* name : {"sphere", "dimpled_sphere", "bumpy_sphere", "blob", "torus", "ridged_torus",
+                           "studded_plane", "plane"}) {
+    SCOPED_TRACE(name);
+    const Mesh mesh = make_shape(name);
+    const double diag = bbox_diagonal(mesh);
+    Point_list pts = sample(mesh, 600, 0.005 * diag, 3);
+    // 5% outliers, uniform in the bounding box grown by 20%, with random unit normals.
+    CGAL::Bbox_3 b;
+    for (const auto& p : pts) b += p.first.bbox();
+    Rng rng(17);
+    for (int i = 0; i < 30; ++i) {
+      auto u = [&](int a) { const double e = 0.2 * (b.max(a) - b.min(a)) + 0.05 * diag; return b.min(a) - e + rng.uniform() * (b.max(a) - b.min(a) + 2 * e); };
+      Vector n(rng.gaussian(), rng.gaussian(), rng.gaussian());
+      n = n / std::sqrt(n.squared_length());
+      pts.emplace_back(Point(u(0), u(1), u(2)), n);
+    }
+    const Samples s = std::make_shared<const CGAL::PSS_sample_set_3>(pts, np());
+    for (double t0 : {6.0, 15.0}) {
+      Parameters prm;
+      prm.t0 = Length::spacings(t0);
+      prm.t1 = Length::spacings(t0 / 5);
+      const NLPSS nl(s, prm);
+      Point_list filtered = pts;
+      ASSERT_TRUE(CGAL::nlpss_smooth_point_set<CGAL::Parallel_tag>(filtered, nl, np()));
+      expect_bounded(nl, filtered, std::string(name) + " t0 = " + std::to_string(t0) + " s");
+      const std::vector<double> score = CGAL::nlpss_outlier_scores<CGAL::Parallel_tag>(nl);
+      for (double x : score) ASSERT_TRUE(std::isfinite(x));
+    }
+  }
+}
+
+namespace {
+struct Outputs
+{
+  std::vector<double> filtered, enhanced, scores;
+};
+
+std::vector<double> flatten(const Point_list& p)
+{
+  std::vector<double> v;
+  for (const auto& q : p)
+    for (double x : {q.first.x(), q.first.y(), q.first.z(), q.second.x(), q.second.y(), q.second.z()}) v.push_back(x);
+  return v;
+}
+
+template <class Tag>
+Outputs run_once(const Point_list& pts)
+{
+  using Op = CGAL::Non_local_point_set_surface_3<K, APSS, Tag>;
+  const Samples s = std::make_shared<const CGAL::PSS_sample_set_3>(pts, np());
+  const Op nl(s, Parameters());
+  Outputs r;
+  Point_list f = pts, e = pts;
+  EXPECT_TRUE(CGAL::nlpss_smooth_point_set<Tag>(f, nl, np()));
+  EXPECT_TRUE(CGAL::nlpss_enhance_point_set<Tag>(e, nl, 2.0, np()));
+  r.filtered = flatten(f);
+  r.enhanced = flatten(e);
+  r.scores = CGAL::nlpss_outlier_scores<Tag>(nl);
+  return r;
+}
+
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b)
+{
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+} // namespace
+
+TEST(Determinism, FilteringEnhancementAndScoresBitIdenticalAcrossRunsAndThreads)
+{
+  const Mesh mesh = make_shape("bumpy_sphere");
+  const Point_list pts = sample(mesh, 800, 0.005 * bbox_diagonal(mesh), 5);
+  const Outputs ref = run_once<CGAL::Sequential_tag>(pts);
+  ASSERT_EQ(ref.scores.size(), pts.size());
+#ifdef CGAL_LINKED_WITH_TBB
+  for (int threads : {1, 2, 1, 2}) {
+    SCOPED_TRACE(threads);
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    const Outputs r = run_once<CGAL::Parallel_tag>(pts);
+    EXPECT_TRUE(same_bits(ref.filtered, r.filtered));
+    EXPECT_TRUE(same_bits(ref.enhanced, r.enhanced));
+    EXPECT_TRUE(same_bits(ref.scores, r.scores));
+  }
+#endif
+  const Outputs again = run_once<CGAL::Sequential_tag>(pts);
+  EXPECT_TRUE(same_bits(ref.filtered, again.filtered));
+  EXPECT_TRUE(same_bits(ref.enhanced, again.enhanced));
+  EXPECT_TRUE(same_bits(ref.scores, again.scores));
+}
+
+// The fuzzer's body over the whole catalogue (as the fuzzer's seeds: a reader byte, then the
+// file) and over every input the fuzzer ever crashed on (data/bad_input/fuzz/, raw fuzzer
+// inputs): none may crash (the body aborts on a non-finite or far filtered point).
+TEST(BadInput, FuzzerBodyOverCatalogueAndFoundCrashes)
+{
+  namespace fs = std::filesystem;
+  std::size_t runs = 0, filtered = 0;
+  auto bytes = [](const fs::path& p) {
+    std::ifstream is(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(is)), std::istreambuf_iterator<char>());
+  };
+  for (const auto& e : fs::directory_iterator(NLPSS_BAD_INPUT_DIR)) {
+    const std::string ext = e.path().extension().string();
+    const int format = ext == ".ply" ? 0 : ext == ".xyz" ? 1 : ext == ".off" ? 2 : -1;
+    if (!e.is_regular_file() || format < 0) continue;
+    SCOPED_TRACE(e.path().filename().string());
+    const std::string in = char(format) + bytes(e.path());
+    const auto o = nlpss_fuzz::run(reinterpret_cast<const std::uint8_t*>(in.data()), in.size(), 500);
+    ++runs;
+    filtered += o == nlpss_fuzz::Outcome::filtered;
+  }
+  const fs::path found = fs::path(NLPSS_BAD_INPUT_DIR) / "fuzz";
+  if (fs::exists(found))
+    for (const auto& e : fs::directory_iterator(found)) {
+      if (!e.is_regular_file() || e.path().extension() == ".md") continue;
+      SCOPED_TRACE(e.path().filename().string());
+      const std::string in = bytes(e.path());
+      nlpss_fuzz::run(reinterpret_cast<const std::uint8_t*>(in.data()), in.size());
+      ++runs;
+    }
+  EXPECT_GE(runs, 23u);
+  EXPECT_EQ(filtered, 5u);  // the five valid catalogue files
+}
