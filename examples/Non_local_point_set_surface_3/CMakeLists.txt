@@ -32,3 +32,6 @@ if(BUILD_TESTING)
   set_tests_properties(nlpss_cli PROPERTIES LABELS cli TIMEOUT 300)
 endif()
 
+# The reconstruction example (one call, then make_surface_mesh on the implicit function).
+add_executable(nlpss_surface_reconstruction nlpss_surface_reconstruction.cpp)
+target_link_libraries(nlpss_surface_reconstruction PRIVATE CGAL::Non_local_point_set_surface_3)
