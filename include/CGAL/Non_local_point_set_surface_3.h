@@ -6,6 +6,7 @@
 #include <CGAL/APSS_surface_3.h>
 #include <CGAL/NLPSS/parameters.h>
 #include <CGAL/NLPSS/internal/parallel_for.h>
+#include <CGAL/NLPSS/internal/Descriptor_index.h>
 
 #include <algorithm>
 #include <cmath>
@@ -182,7 +183,7 @@ public:
   NLPSS::PSS_projection project_sample(std::size_t i) const
   {
     NLPSS::PSS_projection r;
-    const double mnl = m->non_local_mean(&m->desc[i], m->base[i], i);
+    const double mnl = m->non_local_mean_of_sample(i);
     r.point = m->base[i] + mnl * m->base_n[i];
     r.normal = m->base_n[i];
     r.flags = m->base_flags[i];
@@ -190,7 +191,7 @@ public:
     return r;
   }
   /// m_NL(p_i).
-  double non_local_displacement(std::size_t i) const { return m->non_local_mean(&m->desc[i], m->base[i], i); }
+  double non_local_displacement(std::size_t i) const { return m->non_local_mean_of_sample(i); }
   /// f_NL(p_i) = m(p_i) - m_NL(p_i): the outlier score of eq. (13) is its absolute value.
   double value_at_sample(std::size_t i) const { return m->disp[i] - non_local_displacement(i); }
 
@@ -198,7 +199,9 @@ public:
   std::vector<double> weights_of_sample(std::size_t i) const
   {
     std::vector<double> w;
-    m->weights(&m->desc[i], m->base[i], i, w);
+    std::vector<float> q(m->P);
+    m->sample_descriptor(m->desc, i, q.data());
+    m->final_weights(q.data(), m->base[i], i, w);
     double s = 0;
     for (double x : w) s += x;
     for (double& x : w) x /= s;
@@ -220,7 +223,14 @@ private:
     int n = 2, P = 25;
     std::size_t N = 0;
     double l = 0, step = 0, h = 0, inv_h2 = 0, sigma_patch = 0, sigma_sample = 0;
-    double alpha = 0, alpha_radius = 0, exclusion = 0;
+    double alpha = 0, alpha_radius = 0, exclusion = 0, inv_h2_second = 0;
+    bool two_stage = false;
+    std::vector<float> desc2;    // stage-one denoised descriptors (two-stage estimator)
+    // Indexed sum: row-major copies of the descriptors and their candidate indices.
+    bool indexed = false;
+    std::size_t max_candidates = 0;
+    std::vector<float> rows1, rows2;
+    NLPSS::internal::Descriptor_index index1, index2;
     std::vector<Vector3> base, base_n;
     std::vector<unsigned> base_flags;
     std::vector<double> disp;    // m(p_i), eq. (4)
@@ -353,12 +363,33 @@ private:
             const int centre = P / 2;
             value[i] = prm.estimator == NLPSS::Estimator::displacement ? disp[i] : -double(desc[std::size_t(centre) * N + i]);
           },
-          NLPSS::internal::sub_callback(cb, 0, 0.9));
+          NLPSS::internal::sub_callback(cb, 0, prm.two_stage ? 0.5 : 0.9));
       if (!ok) throw NLPSS::Operation_cancelled();
       estimate_noise();
       h = prm.h ? *prm.h : prm.h_factor * std::sqrt(2.0) * sigma_patch;
       if (!(h > 0)) h = 1e-6 * S.average_spacing();  // noise-free input: only identical patches match
       inv_h2 = 1 / (h * h);
+      two_stage = prm.two_stage;
+      indexed = !prm.exact_sum;
+      max_candidates = std::size_t(prm.max_candidates);
+      if (indexed) make_index(desc, rows1, index1);
+      if (two_stage) {
+        const double h2 = prm.second_stage_h_factor * h;
+        inv_h2_second = 1 / (h2 * h2);
+        desc2.assign(std::size_t(P) * N, 0.f);
+        const bool ok2 = NLPSS::internal::parallel_for<ConcurrencyTag>(
+            N,
+            [&](std::size_t i) {
+              thread_local std::vector<float> q, out;
+              q.resize(P); out.resize(P);
+              sample_descriptor(desc, i, q.data());
+              denoised_descriptor(q.data(), base[i], out.data());
+              for (int k = 0; k < P; ++k) desc2[std::size_t(k) * N + i] = out[k];
+            },
+            NLPSS::internal::sub_callback(cb, 0.9, 1.0));
+        if (!ok2) throw NLPSS::Operation_cancelled();
+        if (indexed) make_index(desc2, rows2, index2);
+      }
       if (cb && !cb(1.0)) throw NLPSS::Operation_cancelled();
     }
 
@@ -385,36 +416,34 @@ private:
       sigma_patch = sigma_sample * (count ? reduction / count : 1.0);
     }
 
-    // Unnormalised weights of eq. (9) blended with alpha times the spatial kernel.
-    // Patch distances use the minimum over the 180-degree rotation when the orientation is
-    // the structure tensor's (whose sign is ambiguous).
-    void weights(const float* q, const Vector3& c, std::size_t q_stride_is_N, std::vector<double>& w) const
+    // Unnormalised weights of eq. (9) of the contiguous descriptor q against the descriptor
+    // array D (P x N), blended with alpha times the spatial kernel. Patch distances use the
+    // minimum over the 180-degree rotation when the orientation is the structure tensor's
+    // (whose sign is ambiguous).
+    void weights(const float* q, const Vector3& c, const std::vector<float>& D, double ih2, bool with_alpha,
+                 std::vector<double>& w) const
     {
-      const bool soa = q_stride_is_N != std::size_t(-1);
-      thread_local std::vector<float> qd;
-      qd.resize(P);
-      for (int k = 0; k < P; ++k) qd[k] = soa ? q[std::size_t(k) * N] : q[k];
       thread_local std::vector<float> d2, d2r;
       d2.assign(N, 0.f);
       const bool flip = prm.orientation == NLPSS::Orientation::structure_tensor;
       for (int k = 0; k < P; ++k) {
-        const float a = qd[k];
-        const float* col = &desc[std::size_t(k) * N];
+        const float a = q[k];
+        const float* col = &D[std::size_t(k) * N];
         float* acc = d2.data();
         for (std::size_t i = 0; i < N; ++i) { const float e = col[i] - a; acc[i] += e * e; }
       }
       if (flip) {
         d2r.assign(N, 0.f);
         for (int k = 0; k < P; ++k) {
-          const float a = qd[P - 1 - k];
-          const float* col = &desc[std::size_t(k) * N];
+          const float a = q[P - 1 - k];
+          const float* col = &D[std::size_t(k) * N];
           float* acc = d2r.data();
           for (std::size_t i = 0; i < N; ++i) { const float e = col[i] - a; acc[i] += e * e; }
         }
         for (std::size_t i = 0; i < N; ++i) d2[i] = (std::min)(d2[i], d2r[i]);
       }
       w.resize(N);
-      const double scale = inv_h2 / double(P);  // eq. (8): d^2 = ||.||^2 / (2n+1)^2
+      const double scale = ih2 / double(P);  // eq. (8): d^2 = ||.||^2 / (2n+1)^2
       for (std::size_t i = 0; i < N; ++i) {
         const double e = double(d2[i]) * scale;
         w[i] = e < 40 ? std::exp(-e) : 0.0;  // eq. (9)
@@ -424,7 +453,7 @@ private:
         samples->radius_search(c, exclusion, near);
         for (const auto& p : near) w[p.first] = 0;
       }
-      if (alpha > 0) {
+      if (with_alpha && alpha > 0) {
         thread_local std::vector<NLPSS::Neighbor> nb;
         samples->radius_search(c, alpha_radius, nb);
         const double r2 = alpha_radius * alpha_radius;
@@ -439,14 +468,169 @@ private:
       }
     }
 
-    // m_NL at base point c with descriptor q (eq. 5 with the alpha blend).
-    double non_local_mean(const float* q, const Vector3& c, std::size_t self) const
+    void make_index(const std::vector<float>& D, std::vector<float>& rows, NLPSS::internal::Descriptor_index& idx)
     {
+      rows.resize(std::size_t(P) * N);
+      for (std::size_t i = 0; i < N; ++i)
+        for (int k = 0; k < P; ++k) rows[i * P + k] = D[std::size_t(k) * N + i];
+      idx.build(D, N, P, prm.index_dimension);
+    }
+
+    // Indexed weights: the max_candidates nearest patches in the projected space (of q and,
+    // for the structure-tensor orientation, of q rotated by 180 degrees), weighted by their
+    // exact distance. Candidates sorted by index, so sums are deterministic.
+    void sparse_weights(const float* q, const Vector3& c, const std::vector<float>& rows,
+                        const NLPSS::internal::Descriptor_index& idx, double ih2,
+                        std::vector<std::uint32_t>& cand, std::vector<double>& w) const
+    {
+      const bool flip = prm.orientation == NLPSS::Orientation::structure_tensor;
+      idx.candidates(q, max_candidates, cand);
+      if (flip) {
+        thread_local std::vector<float> qr;
+        thread_local std::vector<std::uint32_t> c2;
+        qr.assign(q, q + P);
+        std::reverse(qr.begin(), qr.end());
+        idx.candidates(qr.data(), max_candidates, c2);
+        cand.insert(cand.end(), c2.begin(), c2.end());
+      }
+      std::sort(cand.begin(), cand.end());
+      cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
+      // Plus a systematic subsample of the other patches with weights scaled by the inverse
+      // sampling rate: an unbiased estimate of the tail of the sum, which matters where
+      // thousands of patches are similar (smooth parts) and the nearest ones share the noise.
+      const std::size_t n_near = cand.size();
+      std::size_t stride = 1;
+      if (N > n_near + std::size_t(prm.tail_samples) && prm.tail_samples > 0) {
+        stride = (std::max<std::size_t>)(1, (N - n_near) / std::size_t(prm.tail_samples));
+        const std::size_t offset = std::hash<double>()(c.x() + 3 * c.y() + 7 * c.z()) % stride;
+        for (std::size_t j = offset; j < N; j += stride)
+          if (!std::binary_search(cand.begin(), cand.begin() + n_near, std::uint32_t(j))) cand.push_back(std::uint32_t(j));
+      } else if (N > n_near) {
+        cand.resize(N);
+        std::vector<char> in(N, 0);
+        for (std::size_t a = 0; a < n_near; ++a) in[cand[a]] = 1;
+        std::size_t t = n_near;
+        for (std::size_t j = 0; j < N; ++j) if (!in[j]) cand[t++] = std::uint32_t(j);
+      }
+      w.resize(cand.size());
+      const double scale = ih2 / double(P);
+      const double ex2 = exclusion * exclusion;
+      for (std::size_t a = 0; a < cand.size(); ++a) {
+        const std::uint32_t j = cand[a];
+        if (ex2 > 0 && (samples->point(j) - c).squaredNorm() < ex2) { w[a] = 0; continue; }
+        const float* r = &rows[std::size_t(j) * P];
+        float d2 = 0, d2r = 0;
+        for (int k = 0; k < P; ++k) { const float e = r[k] - q[k]; d2 += e * e; }
+        if (flip) {
+          for (int k = 0; k < P; ++k) { const float e = r[k] - q[P - 1 - k]; d2r += e * e; }
+          d2 = (std::min)(d2, d2r);
+        }
+        const double e = double(d2) * scale;
+        w[a] = e < 40 ? std::exp(-e) : 0.0;  // eq. (9)
+        if (a >= n_near) w[a] *= double(stride);
+      }
+    }
+
+    // The alpha term: sum of alpha * normalised spatial weights times value, and their sum.
+    void spatial_term(const Vector3& c, double& sw, double& sv) const
+    {
+      sw = sv = 0;
+      if (!(alpha > 0)) return;
+      thread_local std::vector<NLPSS::Neighbor> nb;
+      samples->radius_search(c, alpha_radius, nb);
+      const double r2 = alpha_radius * alpha_radius;
+      double sg = 0, sgv = 0;
+      for (const auto& q : nb) {
+        const double g = NLPSS::internal::pss_weight(q.second / r2);
+        sg += g; sgv += g * value[q.first];
+      }
+      if (sg > 0) { sw = alpha; sv = alpha * sgv / sg; }
+    }
+
+    // Stage one of the two-stage estimator: the mean of the patches similar to q (the
+    // patch of x itself and those overlapping it are excluded, so the result does not
+    // contain the noise of x).
+    void denoised_descriptor(const float* q, const Vector3& c, float* out) const
+    {
+      if (indexed) {
+        thread_local std::vector<std::uint32_t> cand;
+        thread_local std::vector<double> ws;
+        sparse_weights(q, c, rows1, index1, inv_h2, cand, ws);
+        double sw = 0;
+        thread_local std::vector<double> acc;
+        acc.assign(P, 0.0);
+        for (std::size_t a = 0; a < cand.size(); ++a) {
+          if (ws[a] == 0) continue;
+          sw += ws[a];
+          const float* r = &rows1[std::size_t(cand[a]) * P];
+          for (int k = 0; k < P; ++k) acc[k] += ws[a] * r[k];
+        }
+        for (int k = 0; k < P; ++k) out[k] = sw > 0 ? float(acc[k] / sw) : q[k];
+        return;
+      }
       thread_local std::vector<double> w;
-      weights(q, c, self, w);
+      weights(q, c, desc, inv_h2, false, w);
+      double sw = 0;
+      for (std::size_t i = 0; i < N; ++i) sw += w[i];
+      for (int k = 0; k < P; ++k) {
+        if (!(sw > 0)) { out[k] = q[k]; continue; }
+        const float* col = &desc[std::size_t(k) * N];
+        double acc = 0;
+        for (std::size_t i = 0; i < N; ++i) acc += w[i] * col[i];
+        out[k] = float(acc / sw);
+      }
+    }
+
+    // The descriptor of sample i, contiguous.
+    void sample_descriptor(const std::vector<float>& D, std::size_t i, float* out) const
+    {
+      for (int k = 0; k < P; ++k) out[k] = D[std::size_t(k) * N + i];
+    }
+
+    // All weights w~(x, p_j) of the final stage, for the contiguous descriptor q at c.
+    void final_weights(const float* q, const Vector3& c, std::size_t sample, std::vector<double>& w) const
+    {
+      if (!two_stage) { weights(q, c, desc, inv_h2, true, w); return; }
+      thread_local std::vector<float> q2;
+      q2.resize(P);
+      if (sample != std::size_t(-1)) sample_descriptor(desc2, sample, q2.data());
+      else denoised_descriptor(q, c, q2.data());
+      weights(q2.data(), c, desc2, inv_h2_second, true, w);
+    }
+
+    // m_NL at base point c with the contiguous descriptor q (eq. 5 with the alpha blend).
+    double non_local_mean(const float* q, const Vector3& c, std::size_t sample) const
+    {
+      if (indexed) {
+        thread_local std::vector<float> q2;
+        const float* qq = q;
+        if (two_stage) {
+          q2.resize(P);
+          if (sample != std::size_t(-1)) sample_descriptor(desc2, sample, q2.data());
+          else denoised_descriptor(q, c, q2.data());
+          qq = q2.data();
+        }
+        thread_local std::vector<std::uint32_t> cand;
+        thread_local std::vector<double> ws;
+        sparse_weights(qq, c, two_stage ? rows2 : rows1, two_stage ? index2 : index1,
+                       two_stage ? inv_h2_second : inv_h2, cand, ws);
+        double sw = 0, sv = 0;
+        spatial_term(c, sw, sv);
+        for (std::size_t a = 0; a < cand.size(); ++a) { sw += ws[a]; sv += ws[a] * value[cand[a]]; }
+        return sw > 0 ? sv / sw : 0.0;
+      }
+      thread_local std::vector<double> w;
+      final_weights(q, c, sample, w);
       double sw = 0, sv = 0;
       for (std::size_t i = 0; i < N; ++i) { sw += w[i]; sv += w[i] * value[i]; }
       return sw > 0 ? sv / sw : 0.0;
+    }
+    double non_local_mean_of_sample(std::size_t i) const
+    {
+      thread_local std::vector<float> q;
+      q.resize(P);
+      sample_descriptor(desc, i, q.data());
+      return non_local_mean(q.data(), base[i], i);
     }
   };
 

@@ -214,6 +214,24 @@ TEST(NLPSS, OutlierScoresFindInjectedOutliers)
   EXPECT_EQ(j, kept);
 }
 
+TEST(NLPSS, IndexedSumStaysCloseToExactSum)
+{
+  const Mesh mesh = make_shape("dimpled_sphere");
+  const Ground_truth gt(mesh);
+  const Point_list pts = sample(mesh, 10000, 0.005 * bbox_diagonal(mesh), 17);
+  const auto samples = make_samples(pts);
+  Parameters exact;
+  exact.exact_sum = true;
+  NLPSS a(samples, exact), b(samples, Parameters());
+  const auto pa = filtered(a), pb = filtered(b);
+  const double ra = gt.errors(as_points(pts, pa)).rms, rb = gt.errors(as_points(pts, pb)).rms;
+  double max_df = 0;
+  for (std::size_t i = 0; i < pa.size(); ++i) max_df = (std::max)(max_df, std::abs(a.non_local_displacement(i) - b.non_local_displacement(i)));
+  std::printf("indexed vs exact sum: RMS %.5g vs %.5g (%+.2f %%), max |f_NL difference| %.3g (%.3g s)\n", rb, ra,
+              100 * (rb / ra - 1), max_df, max_df / samples->average_spacing());
+  EXPECT_LT(rb, 1.03 * ra);
+}
+
 TEST(NLPSS, RejectsBadParameters)
 {
   const Point_list pts = sample(make_shape("sphere"), 500, 0.0, 1, Normals::exact);
@@ -270,9 +288,10 @@ TEST_P(NLPSS_accuracy, AgainstBestLocalAPSS)
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, NLPSS_accuracy,
-                         ::testing::Values(Accuracy_case{"dimpled_sphere", 20000, 0.005, 1.3},
-                                           Accuracy_case{"ridged_torus", 20000, 0.005, 1.3},
-                                           Accuracy_case{"bumpy_sphere", 20000, 0.01, 1.3}));
+                         // Guards a few percent above the measured ratios (0.92, 0.97, 1.18; see doc/.../nlpss.md).
+                         ::testing::Values(Accuracy_case{"dimpled_sphere", 20000, 0.005, 0.97},
+                                           Accuracy_case{"ridged_torus", 20000, 0.005, 1.02},
+                                           Accuracy_case{"bumpy_sphere", 20000, 0.01, 1.25}));
 
 TEST(NLPSS, SmoothBlobBoilsDownToLocalModel)
 {
@@ -285,8 +304,8 @@ TEST(NLPSS, SmoothBlobBoilsDownToLocalModel)
   CGAL::project_onto_point_set_surface<CGAL::Parallel_tag>(a, s.coarse_surface(), np());
   const double apss = gt.errors(a).rms, nl = gt.errors(as_points(pts, filtered(s))).rms;
   std::printf("blob: APSS at t0 %.5g, NLPSS %.5g (%.3fx)\n", apss, nl, nl / apss);
-  // The target is 1.02 x; measured 1.16 x with the defaults (see doc/.../study.md:
+  // The target is 1.02 x; measured 1.11 x with the defaults (see doc/.../study.md:
   // where every patch is similar the non-local mean averages displacements over the whole
   // surface). This guards the measured level.
-  EXPECT_LT(nl, 1.25 * apss);
+  EXPECT_LT(nl, 1.18 * apss);
 }

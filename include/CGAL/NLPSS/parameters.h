@@ -77,6 +77,21 @@ struct Parameters
   /// Sample i's own patch is computed from S_t1 without p_i (leave-one-out), so that the
   /// noise of m(p_i) and the noise of its descriptor are independent. Default true.
   bool leave_one_out = true;
+  /// Two-stage estimator (as BM3D's): the weights compare stage-one denoised patches (the
+  /// weighted mean of the patches similar to each patch) with similarity
+  /// `second_stage_h_factor * h`. Doubles the cost. Default true: the only variant of the
+  /// study that beats the best local APSS on self-similar shapes (see the user manual).
+  bool two_stage = true;
+  double second_stage_h_factor = 0.3;
+  /// Exact non-local sum over all samples (O(N) per evaluation). Default false: the indexed
+  /// sum takes the `max_candidates` patches nearest in a PCA projection of the descriptors to
+  /// `index_dimension` dimensions (a kd-tree), ranked by their exact distance.
+  bool exact_sum = false;
+  int max_candidates = 256;
+  /// Indexed sum: size of the systematic subsample of the remaining patches (weights scaled
+  /// by the inverse sampling rate, an unbiased estimate of the rest of the sum).
+  int tail_samples = 4096;
+  int index_dimension = 8;
 
   /// The paper's formulation: eq. (5) on raw displacements, gradient orientation (eq. 7).
   static Parameters paper()
@@ -87,6 +102,7 @@ struct Parameters
     p.relative_to_coarse = false;
     p.exclusion_radius = Length::absolute(0);
     p.leave_one_out = false;
+    p.two_stage = false;
     return p;
   }
 
@@ -103,6 +119,11 @@ struct Parameters
       throw Invalid_parameter("the patch resolution n must be in [1, 16] (got " + std::to_string(patch_resolution) + ")");
     if (h && (!(*h > 0) || !std::isfinite(*h))) throw Invalid_parameter("h must be finite and positive");
     if (!(h_factor > 0) || !std::isfinite(h_factor)) throw Invalid_parameter("h_factor must be finite and positive");
+    if (tail_samples < 0) throw Invalid_parameter("tail_samples must be >= 0");
+    if (max_candidates < 1) throw Invalid_parameter("max_candidates must be >= 1");
+    if (index_dimension < 1) throw Invalid_parameter("index_dimension must be >= 1");
+    if (!(second_stage_h_factor > 0) || !std::isfinite(second_stage_h_factor))
+      throw Invalid_parameter("second_stage_h_factor must be finite and positive");
     if (!(alpha >= 0) || !std::isfinite(alpha)) throw Invalid_parameter("alpha must be finite and non-negative");
     if (alpha_scale) alpha_scale->check_positive("alpha_scale");
     if (exclusion_radius && (!(exclusion_radius->value >= 0) || !std::isfinite(exclusion_radius->value)))
