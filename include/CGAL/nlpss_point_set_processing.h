@@ -60,11 +60,16 @@ void write_back(PointRange& points, const NP& np, const std::vector<Vector3>& po
 }
 
 // Pi^t0(p_i) + beta_i m_NL(p_i) n^t0 for every sample (beta = 1 is filtering).
+// Bound: a result farther than 2 t0 from every input sample (or not finite) is an
+// extrapolated fit, not a surface point (an isolated outlier whose support grew far beyond
+// t0, a nearly degenerate neighbourhood: found by the fuzzer); the sample is then kept
+// where it is, with its own normal.
 template <class ConcurrencyTag, class Surface, class Beta>
 bool displaced_samples(const Surface& s, const Beta& beta, std::vector<Vector3>& pos, std::vector<Vector3>& nor,
                        const Callback& cb)
 {
   const std::size_t N = s.samples().size();
+  const double bound2 = 4 * s.t0() * s.t0();
   pos.resize(N);
   nor.resize(N);
   return parallel_for<ConcurrencyTag>(
@@ -73,6 +78,10 @@ bool displaced_samples(const Surface& s, const Beta& beta, std::vector<Vector3>&
         const double mnl = s.non_local_displacement(i);
         pos[i] = s.base_point(i) + beta(i) * mnl * s.base_normal(i);  // eq. (10) / eq. (12)
         nor[i] = s.base_normal(i);
+        if (!pos[i].allFinite() || !nor[i].allFinite() || !(s.samples().nearest(pos[i]).second <= bound2)) {
+          pos[i] = s.samples().point(i);
+          nor[i] = s.samples().normal(i);
+        }
       },
       cb);
 }
@@ -92,7 +101,9 @@ build_operator(const PointRange& points, const Parameters& prm, const NP& np, co
 \ingroup PkgNLPSSAlgorithms
 \brief Filtering: replaces every sample by its NLPSS projection Pi_NL(p_i) (eq. 10) and its
 normal by n^t0 there, with an operator already built over exactly these points.
-Keeps the number and the order of the points. Returns false if the `callback` cancelled;
+Keeps the number and the order of the points. No result is farther than 2 t0 from the input:
+a sample whose projection would be (an extrapolated fit, e.g. an isolated outlier) is left
+unchanged; remove outliers first (`nlpss_remove_outliers()`). Returns false if the `callback` cancelled;
 the points are then unchanged.
 */
 template <class ConcurrencyTag, class PointRange, class GT, class LM, class CT,
@@ -139,6 +150,7 @@ bool nlpss_smooth_point_set(PointRange& points, const NLPSS::Parameters& prm,
 \brief Detail enhancement (eq. 12): p_i becomes Pi^t0(p_i) + beta m_NL(p_i) n^t0. `beta` is a
 number or a readable property map from the range's value type to a number: beta > 1
 enhances, 0 to 1 smooths towards S_t0 (0 gives S_t0, 1 is filtering), negative reverses.
+As in filtering, a sample whose result would be farther than 2 t0 from the input is left unchanged.
 */
 template <class ConcurrencyTag, class PointRange, class GT, class LM, class CT, class Beta,
           class NamedParameters = parameters::Default_named_parameters>

@@ -65,7 +65,7 @@ const std::vector<Case>& catalogue()
 {
   static const std::vector<Case> c = {
       {"does_not_exist.ply", Expect::read_fails, ""},
-      {"empty.ply", Expect::invalid_point_set, "0 samples given, at least 8"},
+      {"empty.ply", Expect::read_fails, ""},  // check_PLY_header: no signature (CGAL alone reads 0 points)
       {"empty.xyz", Expect::invalid_point_set, "0 samples given, at least 8"},
       {"header_only.ply", Expect::invalid_point_set, "0 samples given, at least 8"},
       {"one_point.xyz", Expect::invalid_point_set, "1 samples given, at least 8"},
@@ -80,6 +80,7 @@ const std::vector<Case>& catalogue()
       {"truncated_binary.ply", Expect::read_fails, ""},
       {"lying_header.ply", Expect::read_fails, ""},
       {"random_bytes.ply", Expect::read_fails, ""},
+      {"property_before_element.ply", Expect::read_fails, ""},  // found by the fuzzer
       {"random_bytes.xyz", Expect::read_fails, ""},
       {"random_bytes.off", Expect::read_fails, ""},
       {"zero_normals.ply", Expect::invalid_point_set, "sample 0 has a zero, NaN or infinite normal"},
@@ -88,6 +89,8 @@ const std::vector<Case>& catalogue()
       {"lying_header_short.ply", Expect::valid, "", Case::sphere, 1.0, 40},
       {"sphere_1e12.ply", Expect::valid, "", Case::sphere, 1e12, 300},
       {"sphere_1e-12.ply", Expect::valid, "", Case::sphere, 1e-12, 300},
+      // found by the fuzzer: 89 samples on a line, one beside it, one 9000 away (only the bound)
+      {"near_line_far_outlier.xyz", Expect::valid, "", Case::none, 0, 91},
   };
   return c;
 }
@@ -104,6 +107,10 @@ struct Silence_cerr
 bool read(const std::string& path, Point_list& pts)
 {
   Silence_cerr quiet;
+  if (path.size() > 4 && path.compare(path.size() - 4, 4, ".ply") == 0) {
+    std::ifstream is(path, std::ios::binary);
+    if (is && !CGAL::NLPSS::IO::check_PLY_header(is)) return false;  // CGAL's reader would crash on some
+  }
   try {
     return CGAL::IO::read_points(path, std::back_inserter(pts), np());
   } catch (const std::exception&) {
@@ -156,6 +163,7 @@ TEST(BadInput, EveryCatalogueFileGetsACleanErrorOrACorrectResult)
     const Samples s = std::make_shared<const CGAL::PSS_sample_set_3>(pts, np());
     const double scale = c.shape == Case::sphere ? c.size : s->bbox_diagonal();
     auto error = [&](const Point& p) {
+      if (c.shape == Case::none) return 0.0;
       return c.shape == Case::sphere ? std::abs(std::sqrt(CGAL::to_double((p - CGAL::ORIGIN).squared_length())) - c.size) / scale
                                      : std::abs(p.z() - c.size) / scale;
     };
@@ -171,8 +179,10 @@ TEST(BadInput, EveryCatalogueFileGetsACleanErrorOrACorrectResult)
       worst_local = (std::max)(worst_local, error(local[i].first));
       worst_nl = (std::max)(worst_nl, error(filtered[i].first));
     }
-    EXPECT_LT(worst_local, 1e-6) << "APSS";
-    EXPECT_LT(worst_nl, 1e-6) << "NLPSS";
+    if (c.shape != Case::none) {
+      EXPECT_LT(worst_local, 1e-6) << "APSS";
+      EXPECT_LT(worst_nl, 1e-6) << "NLPSS";
+    }
     EXPECT_TRUE(std::isfinite(nl.h()) && nl.h() > 0);
   }
 }
@@ -208,6 +218,30 @@ TEST(BadInput, FilteredPointsStayWithinTwoT0OnEveryShapeWithOutliers)
       for (double x : score) ASSERT_TRUE(std::isfinite(x));
     }
   }
+}
+
+// CGAL 5.5's PLY reader crashes on a property before any element (found by the fuzzer):
+// check_PLY_header rejects it, accepts every PLY of the catalogue that CGAL reads.
+TEST(BadInput, PlyHeaderCheckRejectsWhatCrashesCgalsReader)
+{
+  auto check = [](const std::string& file, std::string* why) {
+    std::ifstream is(std::string(NLPSS_BAD_INPUT_DIR) + "/" + file, std::ios::binary);
+    return CGAL::NLPSS::IO::check_PLY_header(is, why);
+  };
+  std::string why;
+  EXPECT_FALSE(check("property_before_element.ply", &why));
+  EXPECT_NE(why.find("'property' line before any 'element'"), std::string::npos) << why;
+  EXPECT_FALSE(check("random_bytes.ply", &why));
+  EXPECT_FALSE(check("empty.ply", &why));
+  for (const char* f : {"coplanar.ply", "nan.ply", "inf.ply", "header_only.ply", "lying_header.ply", "truncated_binary.ply",
+                        "sphere_1e12.ply", "zero_normals.ply"})
+    EXPECT_TRUE(check(f, &why)) << f << ": " << why;
+  // The stream is put back: CGAL reads the whole file after the check.
+  std::ifstream is(std::string(NLPSS_BAD_INPUT_DIR) + "/coplanar.ply", std::ios::binary);
+  ASSERT_TRUE(CGAL::NLPSS::IO::check_PLY_header(is));
+  Point_list pts;
+  EXPECT_TRUE(CGAL::IO::read_PLY(is, std::back_inserter(pts), np()));
+  EXPECT_EQ(pts.size(), 400u);
 }
 
 namespace {
@@ -299,5 +333,5 @@ TEST(BadInput, FuzzerBodyOverCatalogueAndFoundCrashes)
       ++runs;
     }
   EXPECT_GE(runs, 23u);
-  EXPECT_EQ(filtered, 5u);  // the five valid catalogue files
+  EXPECT_EQ(filtered, 6u);  // the six valid catalogue files
 }

@@ -14,6 +14,7 @@
 #include <CGAL/Simple_cartesian.h>
 #include <CGAL/Non_local_point_set_surface_3.h>
 #include <CGAL/nlpss_point_set_processing.h>
+#include <CGAL/NLPSS/IO/PLY_header.h>
 #include <CGAL/IO/read_ply_points.h>
 #include <CGAL/IO/read_xyz_points.h>
 #include <CGAL/IO/read_off_points.h>
@@ -56,7 +57,8 @@ inline Outcome run(const std::uint8_t* data, std::size_t size, std::size_t max_p
     std::stringstream sink;  // CGAL's readers print diagnostics on std::cerr
     std::streambuf* old = std::cerr.rdbuf(sink.rdbuf());
     try {
-      if (format == 0) ok = CGAL::IO::read_PLY(is, std::back_inserter(pts), np);
+      // CGAL 5.5's PLY reader crashes on some malformed headers (see PLY_header.h).
+      if (format == 0) ok = CGAL::NLPSS::IO::check_PLY_header(is) && CGAL::IO::read_PLY(is, std::back_inserter(pts), np);
       else if (format == 1) ok = CGAL::IO::read_XYZ(is, std::back_inserter(pts), np);
       else ok = CGAL::IO::read_OFF(is, std::back_inserter(pts), np);
     } catch (const std::exception&) {

@@ -64,6 +64,12 @@ write("lying_header.ply", "ply\nformat ascii 1.0\nelement vertex 1000\nproperty 
       "property float z\nend_header\n" + "".join("%d %d %d\n" % (i, i * i % 7, i % 3) for i in range(10)))
 # The header announces 40 vertices, the body holds 200: the reader takes the 40 announced.
 write("lying_header_short.ply", ply_binary(sphere(200), count=40))
+# A property before any element: CGAL 5.5's PLY reader calls back() on an empty vector (found
+# by the fuzzer; its raw input is fuzz/ply_property_before_element).
+write("property_before_element.ply", "ply\nformat ascii 1.0\nproperty float x\nelement vertex 3\nproperty float y\n"
+      "property float z\nend_header\n0 0 0\n1 1 1\n2 4 2\n")
+# Found by the fuzzer (raw input fuzz/xyz_near_line_far_outlier without its first byte): 89
+# samples on a line, one beside it, one 9000 away; its projection onto the fit extrapolates.
 rnd = bytes(rng.getrandbits(8) for _ in range(1024))
 for e in ("ply", "xyz", "off"):
     write("random_bytes." + e, rnd)

@@ -1,0 +1,84 @@
+// Copyright (c) 2026 The NLPSS package authors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef CGAL_NLPSS_IO_PLY_HEADER_H
+#define CGAL_NLPSS_IO_PLY_HEADER_H
+
+#include <istream>
+#include <sstream>
+#include <string>
+
+namespace CGAL {
+namespace NLPSS {
+namespace IO {
+
+/*!
+\ingroup PkgNLPSSRef
+\brief Checks the header of a PLY stream before it is given to `CGAL::IO::read_PLY()` or
+`CGAL::IO::read_point_set()`.
+
+CGAL 5.5's PLY reader (`CGAL/IO/PLY/PLY_reader.h`) dereferences the last element of an empty
+list when a `property` line comes before any `element` line: undefined behaviour, a
+segmentation fault in practice (found by this package's fuzzer; the input is
+`test/Non_local_point_set_surface_3/data/bad_input/property_before_element.ply`). This
+function rejects that and other malformed headers (no `ply` signature, no valid `format`
+line, an `element` line without a type and a count, a `property` line without a type and a
+name, no `end_header`), so that such files get a clean error.
+
+Reads the header from the current position and puts the stream back where it was.
+\returns true if the header is well formed; otherwise false and the reason in `why` (if given).
+*/
+inline bool check_PLY_header(std::istream& is, std::string* why = nullptr)
+{
+  auto fail = [&](const std::string& w, std::size_t line) {
+    if (why) *why = w + " (header line " + std::to_string(line) + ")";
+    return false;
+  };
+  const std::istream::pos_type start = is.tellg();
+  const std::ios::iostate state = is.rdstate();
+  bool ok = true;
+  std::string reason;
+  {
+    std::string line;
+    std::size_t n = 0, elements = 0;
+    bool ended = false;
+    while (ok && std::getline(is, line)) {
+      ++n;
+      std::istringstream iss(line);
+      std::string keyword;
+      if (n == 1) {
+        if (!(iss >> keyword) || keyword != "ply") ok = fail("no 'ply' signature", n);
+      } else if (n == 2) {
+        std::string format, version;
+        if (!(iss >> keyword >> format >> version) || keyword != "format" ||
+            (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian"))
+          ok = fail("no valid 'format' line", n);
+      } else if (!(iss >> keyword)) {
+        ok = fail("empty line", n);
+      } else if (keyword == "element") {
+        std::string type;
+        long long count = -1;
+        if (!(iss >> type >> count) || count < 0) ok = fail("an 'element' line needs a type and a count >= 0", n);
+        ++elements;
+      } else if (keyword == "property") {
+        std::string type, name;
+        if (elements == 0) ok = fail("a 'property' line before any 'element' line", n);
+        else if (!(iss >> type >> name)) ok = fail("a 'property' line needs a type and a name", n);
+        else if (type == "list" && !(iss >> name)) ok = fail("a 'property list' line needs two types and a name", n);
+      } else if (keyword == "end_header") {
+        ended = true;
+        break;
+      }
+    }
+    if (ok && !ended) ok = fail("no 'end_header'", n);
+  }
+  is.clear();
+  is.seekg(start);
+  is.clear(state);
+  return ok;
+}
+
+} // namespace IO
+} // namespace NLPSS
+} // namespace CGAL
+
+#endif // CGAL_NLPSS_IO_PLY_HEADER_H
