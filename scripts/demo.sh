@@ -50,8 +50,17 @@ run data "$DATA" sample noisy.ply --shape $SHAPE --n "$N" --sigma $SIGMA --seed 
 "$DATA" truth truth.off --shape $SHAPE
 echo "== info"
 "$NLPSS" info noisy.ply --quiet | tee info.txt
-echo "== local APSS smoothing (t0 = 15 s)"
-run apss_smooth "$NLPSS" smooth noisy.ply apss.ply --local --force
+echo "== local APSS smoothing: scale sweep, the best one is kept (a fair baseline)"
+BEST_T=""; BEST_RMS=""
+for t in 4 6 8 10 15; do
+  run "apss_smooth_$t" "$NLPSS" smooth noisy.ply "apss_$t.ply" --local --t0 ${t}x --force --quiet
+  r=$("$DATA" distance "apss_$t.ply" --shape $SHAPE --seed $SEED | awk '{ for (i = 3; i <= NF; ++i) { split($i, kv, "="); if (kv[1] == "rms") print kv[2] } }')
+  echo "   APSS t = ${t} s: RMS $r"
+  if [ -z "$BEST_RMS" ] || awk -v a="$r" -v b="$BEST_RMS" 'BEGIN { exit !(a < b) }'; then BEST_T=$t; BEST_RMS=$r; fi
+done
+cp "apss_$BEST_T.ply" apss.ply
+awk -v t="$BEST_T" '$1 == "apss_smooth_" t { print "apss_smooth", $2 }' timings.txt >>timings.txt
+echo "   best local APSS: t = $BEST_T s"
 echo "== NLPSS smoothing (APSS base, library defaults)"
 run nlpss_smooth "$NLPSS" smooth noisy.ply nlpss.ply --force
 echo "== meshes (APSS at $MESH_T over each point set, Mesh_3)"
@@ -81,7 +90,7 @@ for line in open("distances.txt"):
     d[f[0]] = float(kv["rms%"])
 panels = [("truth.png", "true surface"),
           ("noisy_mesh.png", "noisy: RMS %.3f%%" % d["noisy.ply"]),
-          ("apss_mesh.png", "local APSS: RMS %.3f%%" % d["apss.ply"]),
+          ("apss_mesh.png", "best local APSS: RMS %.3f%%" % d["apss.ply"]),
           ("nlpss_mesh.png", "NLPSS: RMS %.3f%%" % d["nlpss.ply"])]
 fig, ax = plt.subplots(1, 4, figsize=(16, 4.4))
 for a, (f, t) in zip(ax, panels):
@@ -109,7 +118,7 @@ row() { awk -v f="$1" '$1 == f { for (i = 3; i <= NF; ++i) { split($i, kv, "=");
   echo "| | RMS | 95th pct | RMS (% diag) | 95th pct (% diag) | time (s) |"
   echo "|---|---|---|---|---|---|"
   echo "| noisy input | $(row noisy.ply) | |"
-  echo "| local APSS smoothing, t0 = 15 s | $(row apss.ply) | $(ms apss_smooth) |"
+  echo "| best local APSS smoothing (t = $BEST_T s of 4, 6, 8, 10, 15 s) | $(row apss.ply) | $(ms apss_smooth) |"
   echo "| NLPSS smoothing (defaults) | $(row nlpss.ply) | $(ms nlpss_smooth) |"
   echo "| mesh of the noisy samples (APSS $MESH_T) | $(row noisy_mesh.ply) | $(ms noisy_mesh) |"
   echo "| mesh of the APSS samples (APSS $MESH_T) | $(row apss_mesh.ply) | $(ms apss_mesh) |"
