@@ -322,7 +322,6 @@ int main(int argc, char** argv)
     if (o.threads > 0)
       threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(o.threads));
 #endif
-    if (o.exact) say("--exact: the non-local sum is exact over all samples (the library's only mode)");
     if (o.local && (o.t1 || o.patch_size || o.patch_resolution || o.h || o.alpha || o.similarity_to))
       say("--local: t1 and the non-local options are ignored");
 

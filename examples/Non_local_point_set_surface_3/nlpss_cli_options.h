@@ -102,7 +102,7 @@ inline const char* common_options_help()
 "  --patch-resolution N patches of (2N+1)^2 samples (default 2, in [1, 16])\n"
 "  --h L                similarity h of eq. (9) (default: from the estimated noise)\n"
 "  --alpha A            weight of the spatial fallback kernel (default 0.01)\n"
-"  --exact              exact non-local sum over all samples (the library's only mode)\n"
+"  --exact              exact non-local sum over all samples (default: the indexed sum)\n"
 "  --threads N          number of threads (default: all cores)\n"
 "  --seed S             seed of every random choice (mesher seeds, sampling; default 0)\n"
 "  --force              overwrite an existing OUT\n"
@@ -286,6 +286,7 @@ inline CGAL::NLPSS::Parameters make_parameters(const Options& o)
   if (o.patch_size) p.patch_size = *o.patch_size;
   if (o.patch_resolution) p.patch_resolution = *o.patch_resolution;
   if (o.alpha) p.alpha = *o.alpha;
+  p.exact_sum = o.exact;
   return p;  // h needs the spacing: see resolve_h()
 }
 
