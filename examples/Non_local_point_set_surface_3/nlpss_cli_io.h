@@ -8,6 +8,7 @@
 #include "nlpss_cli_options.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/NLPSS/IO/PLY_header.h>
 #include <CGAL/Point_set_3.h>
 #include <CGAL/Point_set_3/IO.h>
 #include <CGAL/PSS_sample_set_3.h>
@@ -137,6 +138,12 @@ inline void read_input(const std::string& path, Point_set& ps, bool& had_normals
   const std::string ext = lower_extension(path);
   if (ext != ".ply" && ext != ".xyz" && ext != ".pwn" && ext != ".off")
     throw Runtime_error("'" + path + "': unknown format '" + ext + "' (PLY, XYZ, PWN or OFF)");
+  if (ext == ".ply") {  // CGAL 5.5's PLY reader has undefined behaviour on some bad headers
+    std::ifstream is(path, std::ios::binary);
+    std::string why;
+    if (!CGAL::NLPSS::IO::check_PLY_header(is, &why))
+      throw Runtime_error("'" + path + "': malformed ply file (" + why + ")");
+  }
   bool ok = false;
   try {
     // CGAL's readers print diagnostics on std::cerr; keep them out of our one-line messages.

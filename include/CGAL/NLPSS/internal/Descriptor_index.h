@@ -56,6 +56,11 @@ public:
     m_tree->buildIndex();
   }
 
+  // Approximate search (nanoflann's eps: each returned distance within (1 + eps) of the true
+  // k-th one): the candidates are ranked by their exact distance anyway. Measured on the
+  // dimpled sphere (25k): the same RMS to 2e-4 relative as exact search, 40 % less time.
+  static constexpr float approximation = 2.f;
+
   // The K candidates nearest to the contiguous descriptor q in the projected space.
   void candidates(const float* q, std::size_t K, std::vector<std::uint32_t>& out) const
   {
@@ -68,7 +73,7 @@ public:
     d.resize(K);
     nanoflann::KNNResultSet<float, std::uint32_t> rs(K);
     rs.init(out.data(), d.data());
-    m_tree->findNeighbors(rs, y.data(), nanoflann::SearchParams());
+    m_tree->findNeighbors(rs, y.data(), nanoflann::SearchParams(32, approximation, false));
     out.resize(rs.size());
   }
 
