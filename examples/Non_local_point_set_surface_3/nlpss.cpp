@@ -90,20 +90,6 @@ void keep_only(Point_set& ps, const std::vector<char>& removed)
   ps = std::move(kept);
 }
 
-// The rule of nlpss_remove_outliers(): at most `percent` of the samples, only scores > fmax,
-// the highest scores first; kept samples stay in their order.
-std::vector<char> outlier_selection(const std::vector<double>& score, double percent, double fmax)
-{
-  const std::size_t N = score.size();
-  std::vector<std::size_t> order(N);
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return score[a] > score[b]; });
-  const std::size_t max_removed = std::size_t(std::floor(percent / 100.0 * N));
-  std::vector<char> removed(N, 0);
-  for (std::size_t k = 0; k < max_removed && score[order[k]] > fmax; ++k) removed[order[k]] = 1;
-  return removed;
-}
-
 Reconstruction_options mesh_options(const Options& o)
 {
   Reconstruction_options r;
@@ -192,7 +178,7 @@ int run(const Options& o, Point_set& ps, bool had_normals)
       set_points(ps, proj);
     } else if (o.command == "outliers") {
       if (o.remove) {
-        keep_only(ps, outlier_selection(score, o.percent ? *o.percent : (o.fmax ? 100. : 10.), o.fmax ? o.fmax->resolve(s) : 0.));
+        keep_only(ps, CGAL::NLPSS::select_outliers(score, o.percent ? *o.percent : (o.fmax ? 100. : 10.), o.fmax ? o.fmax->resolve(s) : 0.));
       } else {
         add_scalar(ps, "outlier_score", score);
       }
@@ -264,7 +250,7 @@ int run(const Options& o, Point_set& ps, bool had_normals)
   }
   std::vector<char> removed;
   if (o.command == "outliers") {
-    if (o.remove) removed = outlier_selection(score, o.percent ? *o.percent : (o.fmax ? 100. : 10.), o.fmax ? o.fmax->resolve(s) : 0.);
+    if (o.remove) removed = CGAL::NLPSS::select_outliers(score, o.percent ? *o.percent : (o.fmax ? 100. : 10.), o.fmax ? o.fmax->resolve(s) : 0.);
     else add_scalar(ps, "outlier_score", score);
   }
   if (o.scalars) {

@@ -207,6 +207,23 @@ std::vector<double> nlpss_outlier_scores(const Non_local_point_set_surface_3<GT,
   return score;
 }
 
+namespace NLPSS {
+/// \ingroup PkgNLPSSAlgorithms
+/// The removal rule of `nlpss_remove_outliers()`: flags at most `percent` % of the samples,
+/// only those whose score exceeds `fmax`, highest scores first (ties in sample order).
+inline std::vector<char> select_outliers(const std::vector<double>& score, double percent, double fmax)
+{
+  const std::size_t N = score.size();
+  std::vector<std::size_t> order(N);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return score[a] > score[b]; });
+  const std::size_t max_removed = std::size_t(std::floor(percent / 100.0 * N));
+  std::vector<char> removed(N, 0);
+  for (std::size_t k = 0; k < max_removed && score[order[k]] > fmax; ++k) removed[order[k]] = 1;
+  return removed;
+}
+} // namespace NLPSS
+
 /*!
 \ingroup PkgNLPSSAlgorithms
 \brief Removes outliers in the manner of `CGAL::remove_outliers()`: the points with the
@@ -231,12 +248,7 @@ typename PointRange::iterator nlpss_remove_outliers(PointRange& points, const No
   const std::vector<double> score = nlpss_outlier_scores<ConcurrencyTag>(nlpss, NLPSS::internal::get_callback(np));
   if (score.empty()) return points.end();
   const std::size_t N = score.size();
-  std::vector<std::size_t> order(N);
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return score[a] > score[b]; });
-  const std::size_t max_removed = std::size_t(std::floor(percent / 100.0 * N));
-  std::vector<char> removed(N, 0);
-  for (std::size_t k = 0; k < max_removed && score[order[k]] > fmax; ++k) removed[order[k]] = 1;
+  const std::vector<char> removed = NLPSS::select_outliers(score, percent, fmax);
   // Kept points first in their order, then the removed ones (also in order).
   using Value = typename std::iterator_traits<typename PointRange::iterator>::value_type;
   std::vector<Value> copy(points.begin(), points.end());
