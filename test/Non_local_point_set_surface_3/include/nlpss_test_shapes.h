@@ -209,6 +209,15 @@ public:
     return n / std::sqrt(n.squared_length());
   }
   const std::vector<Triangle>& triangles() const { return m_tri; }
+  /// Distance to the true surface and the normal of the closest triangle, in one query.
+  std::pair<double, Vector> distance_and_normal(const Point& p) const
+  {
+    const auto pp = m_tree.closest_point_and_primitive(p);
+    const Triangle& t = *pp.second;
+    Vector n = CGAL::cross_product(t[1] - t[0], t[2] - t[0]);
+    const double l = std::sqrt(n.squared_length());
+    return {std::sqrt(CGAL::squared_distance(p, pp.first)), l > 0 ? n / l : Vector(0, 0, 1)};
+  }
 
   struct Errors { double rms = 0, p95 = 0, max = 0; };
   template <class PointRange>
@@ -237,9 +246,18 @@ enum class Normals { exact, estimated };
 /// `n` samples uniform by area on the mesh, Gaussian noise of standard deviation `sigma`
 /// (absolute) on every coordinate; normals exact (true surface) or jet-estimated from the
 /// noisy samples and oriented by the true normals.
+/// `density_ratio` > 1 makes the sampling non-uniform: a point drawn uniformly by area is kept
+/// with probability rising linearly from 1 / density_ratio to 1 along the x axis of the
+/// bounding box (rejection sampling), so the density varies density_ratio : 1 across the
+/// shape. The default 1 draws exactly the same samples as before the option existed.
 inline Point_list sample(const Mesh& m, std::size_t n, double sigma, std::uint64_t seed,
-                         Normals normals = Normals::estimated)
+                         Normals normals = Normals::estimated, double density_ratio = 1.0)
 {
+  double xmin = 0, xmax = 0;
+  if (density_ratio > 1 && !m.vertices.empty()) {
+    xmin = xmax = m.vertices.front().x();
+    for (const auto& v : m.vertices) { xmin = (std::min)(xmin, v.x()); xmax = (std::max)(xmax, v.x()); }
+  }
   Rng rng(seed);
   std::vector<double> cum;
   double total = 0;
@@ -261,6 +279,10 @@ inline Point_list sample(const Mesh& m, std::size_t n, double sigma, std::uint64
     if (a + b > 1) { a = 1 - a; b = 1 - b; }
     const Point& p0 = m.vertices[tr[0]];
     Point p = p0 + a * (m.vertices[tr[1]] - p0) + b * (m.vertices[tr[2]] - p0);
+    if (density_ratio > 1) {
+      const double u = xmax > xmin ? (p.x() - xmin) / (xmax - xmin) : 1.0;
+      if (rng.uniform() >= 1 / density_ratio + (1 - 1 / density_ratio) * u) { --i; continue; }
+    }
     const Vector nt = fn[(std::min)(f, m.faces.size() - 1)];
     if (sigma > 0) p = p + Vector(sigma * rng.gaussian(), sigma * rng.gaussian(), sigma * rng.gaussian());
     out.emplace_back(p, nt);
