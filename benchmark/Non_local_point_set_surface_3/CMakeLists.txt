@@ -8,6 +8,11 @@ set(NLPSS_TEST_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/../../test/Non_local_point_se
 add_executable(nlpss_accuracy nlpss_accuracy.cpp)
 target_include_directories(nlpss_accuracy PRIVATE ${NLPSS_TEST_INCLUDE})
 target_link_libraries(nlpss_accuracy PRIVATE CGAL::Non_local_point_set_surface_3)
+if(BUILD_TESTING)
+  add_test(NAME nlpss_accuracy_smoke COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:nlpss_accuracy>
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/nlpss_accuracy_smoke.cmake)
+  set_tests_properties(nlpss_accuracy_smoke PROPERTIES LABELS "core" TIMEOUT 60)
+endif()
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
   add_executable(bench_local_models bench_local_models.cpp)

@@ -1,28 +1,154 @@
 // Copyright (c) 2026 The NLPSS package authors.
 // SPDX-License-Identifier: GPL-3.0-or-later
 //
-// Accuracy study: RMS distance to the true surface of noisy samples filtered by local APSS
-// (scale sweep) and by NLPSS (paper formulation and defaults, or any parameters given).
+// Accuracy against the true surface of one case (shape, N, sigma, sampling), for NLPSS and
+// the methods it is compared with, each local method at its best parameters from a sweep.
 //   nlpss_accuracy SHAPE N SIGMA_PERCENT [key=value ...]
-// keys: t0 t1 l n hf h alpha est=disp|centre orient=grad|st apss=0|1 seed paper=1 exact=0|1 K tail dim
-//       two=H2FACTOR loo=0|1 excl=L diag=1 exact_normals=1
+// SHAPE: a shape of nlpss_test_shapes.h, or mesh:PATH (a triangle mesh read by CGAL, the true
+// surface; missing file: message on stderr and exit code 3).
+// Output: lines starting with '#' are comments; every other line is CSV with the columns
+//   case,method,role,params,rms,p95,normal_deg,seconds
+// role: input (the noisy samples), sweep (one setting of a sweep), best (the best sweep
+// setting by RMS, or the single run of a method without sweep). Distances are absolute (the
+// case name gives the bbox diagonal); normal_deg is the mean unoriented angle between the
+// output normals and the normal of the true surface at the closest point; seconds is the wall
+// time of the method (construction included), not of the evaluation.
+// Keys:
+//   methods=LIST   comma separated, from nlpss,paper,spss,imls,apss,rimls,hpss,jet,bilateral
+//                  (default: all). nlpss: the defaults (or the NLPSS keys below); paper:
+//                  NLPSS::Parameters::paper() with the indexed sum.
+//   scales=LIST    local model scales in spacings (default 2,4,6,8,12)
+//   jet_k=LIST jet_iter=I          CGAL::jet_smooth_point_set, k sweep, iterations 1..I
+//                                  (default 12,24,48 and 2); normals: jet (18 neighbours)
+//                                  re-estimated on the smoothed points
+//   bil_k=LIST bil_iter=I sharpness=DEG   CGAL::bilateral_smooth_point_set, k sweep,
+//                                  iterations 1..I (default 12,24,48, 3, 25); its normals
+//   density=R      non-uniform sampling, density R:1 along x (default 1: uniform)
+//   threads=T      TBB threads (default: all)
+//   eval=0         no ground-truth evaluation (throughput and memory runs; metrics are 0)
+//   seed=S exact_normals=1
+//   NLPSS keys (method nlpss): paper=1 (start from paper()) t0 t1 l n hf h alpha
+//                  est=disp|centre orient=grad|st two=H2FACTOR exact=0|1 K tail dim loo=0|1
+//                  excl=L diag=1
 #include <CGAL/APSS_surface_3.h>
+#include <CGAL/HPSS_surface_3.h>
+#include <CGAL/IMLS_surface_3.h>
 #include <CGAL/Non_local_point_set_surface_3.h>
+#include <CGAL/RIMLS_surface_3.h>
+#include <CGAL/SPSS_surface_3.h>
 #include <CGAL/point_set_surface_projection.h>
+#include <CGAL/IO/polygon_soup_io.h>
+#include <CGAL/bilateral_smooth_point_set.h>
+#include <CGAL/jet_smooth_point_set.h>
 #include <nlpss_test_shapes.h>
+
+#ifdef CGAL_LINKED_WITH_TBB
+#include <tbb/global_control.h>
+#endif
 
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <map>
+#include <memory>
+#include <set>
+#include <sstream>
 #include <string>
 
 using namespace nlpss_test;
 using CGAL::NLPSS::Length;
 
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+std::vector<double> number_list(const std::string& s)
+{
+  std::vector<double> v;
+  std::stringstream in(s);
+  std::string x;
+  while (std::getline(in, x, ',')) if (!x.empty()) v.push_back(std::stod(x));
+  return v;
+}
+
+// A triangle mesh file as the true surface (polygons fan-triangulated).
+bool load_mesh(const std::string& path, Mesh& m)
+{
+  std::vector<Point> points;
+  std::vector<std::vector<std::size_t>> polygons;
+  if (!std::ifstream(path) || !CGAL::IO::read_polygon_soup(path, points, polygons) || polygons.empty()) return false;
+  const auto slash = path.find_last_of('/');
+  m.name = path.substr(slash == std::string::npos ? 0 : slash + 1);
+  m.name = m.name.substr(0, m.name.find_last_of('.'));
+  m.vertices = points;
+  for (const auto& f : polygons)
+    for (std::size_t k = 2; k < f.size(); ++k)
+      m.faces.push_back({std::uint32_t(f[0]), std::uint32_t(f[k - 1]), std::uint32_t(f[k])});
+  return true;
+}
+
+struct Metrics { double rms = 0, p95 = 0, normal_deg = 0; };
+
+// Distances and normal angles of the output points to the true surface (parallel queries).
+Metrics evaluate(const Ground_truth* gt, const Point_list& pts)
+{
+  Metrics r;
+  if (!gt) return r;
+  std::vector<double> d(pts.size()), a(pts.size());
+  CGAL::NLPSS::internal::parallel_for<CGAL::Parallel_tag>(pts.size(), [&](std::size_t i) {
+    const auto dn = gt->distance_and_normal(pts[i].first);
+    d[i] = dn.first;
+    const double l = std::sqrt(pts[i].second.squared_length());
+    const double c = l > 0 ? std::abs(pts[i].second * dn.second) / l : 0.0;
+    a[i] = std::acos((std::min)(1.0, c)) * 180 / M_PI;
+  });
+  double s = 0, sa = 0;
+  for (std::size_t i = 0; i < d.size(); ++i) { s += d[i] * d[i]; sa += a[i]; }
+  r.rms = std::sqrt(s / d.size());
+  r.normal_deg = sa / d.size();
+  std::sort(d.begin(), d.end());
+  r.p95 = d[std::size_t(0.95 * (d.size() - 1))];
+  return r;
+}
+
+struct Row { std::string method, params; Metrics m; double seconds; };
+
+struct Report
+{
+  std::string case_name;
+  void line(const std::string& role, const Row& r) const
+  {
+    std::printf("%s,%s,%s,%s,%.6g,%.6g,%.4g,%.4g\n", case_name.c_str(), r.method.c_str(), role.c_str(), r.params.c_str(),
+                r.m.rms, r.m.p95, r.m.normal_deg, r.seconds);
+    std::fflush(stdout);
+  }
+  // Prints the sweep lines, then the best by RMS.
+  void sweep(const std::vector<Row>& rows) const
+  {
+    if (rows.empty()) return;
+    std::size_t b = 0;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      line("sweep", rows[i]);
+      if (rows[i].m.rms < rows[b].m.rms) b = i;
+    }
+    line("best", rows[b]);
+  }
+};
+
+std::string fmt(const char* f, double x)
+{
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, x);
+  return buf;
+}
+
+} // namespace
+
 int main(int argc, char** argv)
 {
-  if (argc < 4) { std::fprintf(stderr, "usage: %s SHAPE N SIGMA_PERCENT [key=value ...]\n", argv[0]); return 2; }
+  if (argc < 4) { std::fprintf(stderr, "usage: %s SHAPE|mesh:PATH N SIGMA_PERCENT [key=value ...]\n", argv[0]); return 2; }
   const std::string shape = argv[1];
   const std::size_t N = std::stoul(argv[2]);
   const double sigma_pc = std::stod(argv[3]);
@@ -30,75 +156,177 @@ int main(int argc, char** argv)
   for (int i = 4; i < argc; ++i) {
     std::string a = argv[i];
     const auto e = a.find('=');
-    if (e != std::string::npos) kv[a.substr(0, e)] = a.substr(e + 1);
+    if (e == std::string::npos) { std::fprintf(stderr, "bad argument %s (expected key=value)\n", a.c_str()); return 2; }
+    kv[a.substr(0, e)] = a.substr(e + 1);
   }
   auto num = [&](const char* k, double d) { return kv.count(k) ? std::stod(kv[k]) : d; };
-  const Mesh mesh = make_shape(shape);
-  const Ground_truth gt(mesh);
-  const Point_list pts = sample(mesh, N, sigma_pc / 100 * bbox_diagonal(mesh), std::uint64_t(num("seed", 1)),
-                                kv.count("exact_normals") ? Normals::exact : Normals::estimated);
-  const auto samples = std::make_shared<const CGAL::PSS_sample_set_3>(pts, np());
-  std::printf("%s N=%zu sigma=%g%%: noisy RMS %.5g (spacing %.4g)\n", shape.c_str(), N, sigma_pc, gt.errors(pts).rms,
-              samples->average_spacing());
-  double best = 1e300, best_t = 0;
-  if (num("apss", 1) != 0) {
-    for (double t : {2, 3, 4, 6, 8, 10, 15}) {
-      Point_list p = pts;
-      CGAL::project_onto_point_set_surface<CGAL::Parallel_tag>(p, CGAL::APSS_surface_3<K>(samples, Length::spacings(t)), np());
-      const double e = gt.errors(p).rms;
-      std::printf("  APSS t=%-4g RMS %.5g\n", t, e);
-      if (e < best) { best = e; best_t = t; }
-    }
-    std::printf("  best APSS: t=%g RMS %.5g\n", best_t, best);
-  }
-  CGAL::NLPSS::Parameters prm;
-  if (kv.count("paper")) prm = CGAL::NLPSS::Parameters::paper();
-  prm.t0 = Length::spacings(num("t0", 15));
-  prm.t1 = Length::spacings(num("t1", 3));
-  if (kv.count("l")) prm.patch_size = Length::spacings(num("l", 5));
-  prm.patch_resolution = int(num("n", 2));
-  prm.h_factor = num("hf", 1);
-  if (kv.count("h")) prm.h = num("h", 0);
-  prm.alpha = num("alpha", prm.alpha);
-  if (kv.count("est")) prm.estimator = kv["est"] == "disp" ? CGAL::NLPSS::Estimator::displacement : CGAL::NLPSS::Estimator::patch_centre;
-  if (kv.count("orient")) prm.orientation = kv["orient"] == "grad" ? CGAL::NLPSS::Orientation::gradient : CGAL::NLPSS::Orientation::structure_tensor;
-  if (kv.count("two")) { prm.two_stage = true; prm.second_stage_h_factor = num("two", 0.5); }
-  if (kv.count("exact")) prm.exact_sum = num("exact", 1) != 0;
-  if (kv.count("K")) prm.max_candidates = int(num("K", 512));
-  if (kv.count("tail")) prm.tail_samples = int(num("tail", 2048));
-  if (kv.count("dim")) prm.index_dimension = int(num("dim", 8));
-  if (kv.count("loo")) prm.leave_one_out = num("loo", 1) != 0;
-  if (kv.count("excl")) prm.exclusion_radius = Length::spacings(num("excl", 0));
-  const auto t_start = std::chrono::steady_clock::now();
-  CGAL::Non_local_point_set_surface_3<K> nl(samples, prm);
-  const auto t_built = std::chrono::steady_clock::now();
-  Point_list p = pts;
-  std::vector<CGAL::NLPSS::Vector3> out(N);
-  CGAL::NLPSS::internal::parallel_for<CGAL::Parallel_tag>(N, [&](std::size_t i) { out[i] = nl.project_sample(i).point; });
-  for (std::size_t i = 0; i < N; ++i) p[i].first = Point(out[i].x(), out[i].y(), out[i].z());
-  const auto t_done = std::chrono::steady_clock::now();
-  const auto e = gt.errors(p);
-  Point_list b = pts;
-  for (std::size_t i = 0; i < N; ++i) b[i].first = Point(nl.base_point(i).x(), nl.base_point(i).y(), nl.base_point(i).z());
-  std::printf("  NLPSS h=%.4g (sample noise %.4g, patch noise %.4g): RMS %.5g p95 %.5g | S_t0 RMS %.5g | ratio to best APSS %.3f | build %.2fs sum %.2fs\n",
-              nl.h(), nl.estimated_sample_noise(), nl.estimated_patch_noise(), e.rms, e.p95, gt.errors(b).rms,
-              best < 1e300 ? e.rms / best : 0.0, std::chrono::duration<double>(t_built - t_start).count(),
-              std::chrono::duration<double>(t_done - t_built).count());
-  if (kv.count("diag")) {
-    // Weight diagnostics: effective number of samples (sum w)^2 / sum w^2 and the share of
-    // weight beyond t0 (truly non-local), averaged over 100 samples.
-    double keff = 0, far = 0;
-    const std::size_t step = N / 100;
-    for (std::size_t i = 0; i < N; i += step) {
-      const auto w = nl.weights_of_sample(i);
-      double s1 = 0, s2 = 0, sf = 0;
-      for (std::size_t j = 0; j < N; ++j) {
-        s1 += w[j]; s2 += w[j] * w[j];
-        if ((samples->point(j) - samples->point(i)).norm() > nl.t0()) sf += w[j];
+  auto list = [&](const char* k, const char* d) { return number_list(kv.count(k) ? kv[k] : d); };
+  std::set<std::string> methods;
+  {
+    std::stringstream in(kv.count("methods") ? kv["methods"] : "nlpss,paper,spss,imls,apss,rimls,hpss,jet,bilateral");
+    std::string m;
+    const std::set<std::string> known = {"nlpss", "paper", "spss", "imls", "apss", "rimls", "hpss", "jet", "bilateral"};
+    while (std::getline(in, m, ','))
+      if (!m.empty()) {
+        if (!known.count(m)) { std::fprintf(stderr, "unknown method %s\n", m.c_str()); return 2; }
+        methods.insert(m);
       }
-      keff += s1 * s1 / s2 / 100; far += sf / s1 / 100;
+  }
+#ifdef CGAL_LINKED_WITH_TBB
+  std::unique_ptr<tbb::global_control> threads;
+  if (kv.count("threads"))
+    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(num("threads", 1)));
+#endif
+
+  Mesh mesh;
+  if (shape.rfind("mesh:", 0) == 0) {
+    if (!load_mesh(shape.substr(5), mesh)) {
+      std::fprintf(stderr, "cannot read the mesh %s: case skipped\n", shape.substr(5).c_str());
+      return 3;
     }
-    std::printf("  weights: effective count %.1f, share beyond t0 %.3f\n", keff, far);
+  } else {
+    mesh = make_shape(shape);
+  }
+  const double diag = bbox_diagonal(mesh), density = num("density", 1);
+  const Point_list pts = sample(mesh, N, sigma_pc / 100 * diag, std::uint64_t(num("seed", 1)),
+                                kv.count("exact_normals") ? Normals::exact : Normals::estimated, density);
+  const auto samples = std::make_shared<const CGAL::PSS_sample_set_3>(pts, np());
+  Report rep;
+  rep.case_name = mesh.name + ";N=" + std::to_string(N) + ";sigma=" + fmt("%g", sigma_pc) +
+                  (density > 1 ? ";density=" + fmt("%g", density) : std::string(";uniform"));
+  // The ground truth (AABB tree) is built after NLPSS so that eval=0 runs measure NLPSS's
+  // own peak memory; metrics of NLPSS are computed once it exists.
+  std::unique_ptr<Ground_truth> gt;
+  auto truth = [&]() -> const Ground_truth* {
+    if (num("eval", 1) == 0) return nullptr;
+    if (!gt) gt = std::make_unique<Ground_truth>(mesh);
+    return gt.get();
+  };
+  std::printf("# %s: bbox diagonal %.6g, spacing %.6g, %s\n", rep.case_name.c_str(), diag, samples->average_spacing(),
+              num("eval", 1) == 0 ? "no evaluation" : "distances absolute");
+  std::printf("case,method,role,params,rms,p95,normal_deg,seconds\n");
+
+  // ---- NLPSS: whole-set filtering (project_sample of every sample) ----
+  std::vector<Row> nl_rows;
+  auto run_nlpss = [&](const char* name, const CGAL::NLPSS::Parameters& prm) {
+    const auto t_start = Clock::now();
+    CGAL::Non_local_point_set_surface_3<K> nl(samples, prm);
+    const double build = seconds_since(t_start);
+    const auto t_built = Clock::now();
+    Point_list p = pts;
+    CGAL::NLPSS::internal::parallel_for<CGAL::Parallel_tag>(N, [&](std::size_t i) {
+      const auto r = nl.project_sample(i);
+      p[i] = {Point(r.point.x(), r.point.y(), r.point.z()), Vector(r.normal.x(), r.normal.y(), r.normal.z())};
+    });
+    const double sum = seconds_since(t_built), total = seconds_since(t_start);
+    std::printf("# %s: h %.4g, sample noise %.4g, patch noise %.4g, build %.2fs, sum %.2fs, %.1f projections/s\n", name,
+                nl.h(), nl.estimated_sample_noise(), nl.estimated_patch_noise(), build, sum, N / total);
+    if (kv.count("diag") && std::string(name) == "nlpss") {
+      // Effective number of samples (sum w)^2 / sum w^2 and the share of weight beyond t0.
+      double keff = 0, far = 0;
+      const std::size_t step = (std::max<std::size_t>)(1, N / 100);
+      int cnt = 0;
+      for (std::size_t i = 0; i < N; i += step, ++cnt) {
+        const auto w = nl.weights_of_sample(i);
+        double s1 = 0, s2 = 0, sf = 0;
+        for (std::size_t j = 0; j < N; ++j) {
+          s1 += w[j]; s2 += w[j] * w[j];
+          if ((samples->point(j) - samples->point(i)).norm() > nl.t0()) sf += w[j];
+        }
+        keff += s1 * s1 / s2; far += sf / s1;
+      }
+      std::printf("# weights: effective count %.1f, share beyond t0 %.3f\n", keff / cnt, far / cnt);
+    }
+    nl_rows.push_back({name, "build=" + fmt("%.3g", build) + ";sum=" + fmt("%.3g", sum), Metrics(), total});
+    return p;
+  };
+  std::vector<Point_list> nl_out;
+  if (methods.count("nlpss")) {
+    CGAL::NLPSS::Parameters prm;
+    if (kv.count("paper")) prm = CGAL::NLPSS::Parameters::paper();
+    prm.t0 = Length::spacings(num("t0", 15));
+    prm.t1 = Length::spacings(num("t1", 3));
+    if (kv.count("l")) prm.patch_size = Length::spacings(num("l", 5));
+    prm.patch_resolution = int(num("n", 2));
+    prm.h_factor = num("hf", 1);
+    if (kv.count("h")) prm.h = num("h", 0);
+    prm.alpha = num("alpha", prm.alpha);
+    if (kv.count("est")) prm.estimator = kv["est"] == "disp" ? CGAL::NLPSS::Estimator::displacement : CGAL::NLPSS::Estimator::patch_centre;
+    if (kv.count("orient")) prm.orientation = kv["orient"] == "grad" ? CGAL::NLPSS::Orientation::gradient : CGAL::NLPSS::Orientation::structure_tensor;
+    if (kv.count("two")) { prm.two_stage = true; prm.second_stage_h_factor = num("two", 0.5); }
+    if (kv.count("exact")) prm.exact_sum = num("exact", 1) != 0;
+    if (kv.count("K")) prm.max_candidates = int(num("K", 512));
+    if (kv.count("tail")) prm.tail_samples = int(num("tail", 2048));
+    if (kv.count("dim")) prm.index_dimension = int(num("dim", 8));
+    if (kv.count("loo")) prm.leave_one_out = num("loo", 1) != 0;
+    if (kv.count("excl")) prm.exclusion_radius = Length::spacings(num("excl", 0));
+    nl_out.push_back(run_nlpss("nlpss", prm));
+  }
+  if (methods.count("paper")) {
+    CGAL::NLPSS::Parameters prm = CGAL::NLPSS::Parameters::paper();
+    prm.exact_sum = false;
+    nl_out.push_back(run_nlpss("paper", prm));
+  }
+  rep.line("input", {"noisy", "", evaluate(truth(), pts), 0.0});
+  for (std::size_t i = 0; i < nl_rows.size(); ++i) {
+    nl_rows[i].m = evaluate(truth(), nl_out[i]);
+    rep.line("best", nl_rows[i]);
+  }
+  nl_out.clear();
+
+  // ---- local point set surfaces, scale sweep ----
+  const std::vector<double> scales = list("scales", "2,4,6,8,12");
+  auto local = [&](const char* name, auto make) {
+    if (!methods.count(name)) return;
+    std::vector<Row> rows;
+    for (double t : scales) {
+      const auto t_start = Clock::now();
+      Point_list p = pts;
+      CGAL::project_onto_point_set_surface<CGAL::Parallel_tag>(p, make(Length::spacings(t)), np());
+      const double s = seconds_since(t_start);
+      rows.push_back({name, "t=" + fmt("%g", t), evaluate(truth(), p), s});
+    }
+    rep.sweep(rows);
+  };
+  local("spss", [&](Length t) { return CGAL::SPSS_surface_3<K>(samples, t); });
+  local("imls", [&](Length t) { return CGAL::IMLS_surface_3<K>(samples, t); });
+  local("apss", [&](Length t) { return CGAL::APSS_surface_3<K>(samples, t); });
+  local("rimls", [&](Length t) { return CGAL::RIMLS_surface_3<K>(samples, t); });
+  local("hpss", [&](Length t) { return CGAL::HPSS_surface_3<K>(samples, t); });
+
+  // ---- CGAL smoothers: k sweep, metrics after each iteration ----
+  if (methods.count("jet")) {
+    std::vector<Row> rows;
+    const int iters = int(num("jet_iter", 2));
+    for (double k : list("jet_k", "12,24,48")) {
+      Point_list p = pts;
+      double s = 0;
+      for (int it = 1; it <= iters; ++it) {
+        const auto t_start = Clock::now();
+        CGAL::jet_smooth_point_set<CGAL::Parallel_tag>(p, unsigned(k), CGAL::parameters::point_map(point_map()));
+        s += seconds_since(t_start);
+        Point_list q = p;  // normals of the smoothed points, not timed
+        CGAL::jet_estimate_normals<CGAL::Parallel_tag>(q, 18, np());
+        rows.push_back({"jet", "k=" + fmt("%g", k) + ";iter=" + std::to_string(it), evaluate(truth(), q), s});
+      }
+    }
+    rep.sweep(rows);
+  }
+  if (methods.count("bilateral")) {
+    std::vector<Row> rows;
+    const int iters = int(num("bil_iter", 3));
+    const double sharpness = num("sharpness", 25);
+    for (double k : list("bil_k", "12,24,48")) {
+      Point_list p = pts;
+      double s = 0;
+      for (int it = 1; it <= iters; ++it) {
+        const auto t_start = Clock::now();
+        CGAL::bilateral_smooth_point_set<CGAL::Parallel_tag>(p, unsigned(k), np().sharpness_angle(sharpness));
+        s += seconds_since(t_start);
+        rows.push_back({"bilateral", "k=" + fmt("%g", k) + ";iter=" + std::to_string(it), evaluate(truth(), p), s});
+      }
+    }
+    rep.sweep(rows);
   }
   return 0;
 }
