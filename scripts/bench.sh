@@ -1,37 +1,101 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: GPL-3.0-or-later
-# Reproduces the figures of doc/benchmarks.md: accuracy (local APSS scale sweep vs NLPSS paper
-# formulation and defaults, on the ground-truth shapes) and throughput (projections per
-# second of every model, NLPSS filtering time versus N), then plots them.
-#   scripts/bench.sh [--quick]     --quick: 20k samples, fewer cases (under 15 minutes on 2 cores)
+# Reproduces the figures of doc/benchmarks.md: accuracy against the true surface of NLPSS and
+# of the local models / CGAL smoothers at their best swept parameters (nlpss_accuracy, one
+# invocation per case), NLPSS throughput versus N with 1 and 2 threads and peak memory, then
+# the plots (scripts/plot_bench.py).
+#   scripts/bench.sh [--quick] [--large]
+#     --quick  20k samples, 4 cases, 3 methods + NLPSS (under 15 minutes on 2 cores)
+#     --large  adds the paper's 173k and 413k sizes to the throughput runs (about 30 minutes more)
+# Environment: NLPSS_BUILD_DIR (default build-bench), NLPSS_BENCH_OUT (default bench-output),
+# NLPSS_DATA (default ../shared/data).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-QUICK=0
-[ "${1:-}" = "--quick" ] && QUICK=1
-BUILD=${NLPSS_BUILD_DIR:-build}
+QUICK=0; LARGE=0
+for a in "$@"; do
+  case "$a" in
+    --quick) QUICK=1 ;;
+    --large) LARGE=1 ;;
+    *) echo "usage: $0 [--quick] [--large]" >&2; exit 2 ;;
+  esac
+done
+BUILD=${NLPSS_BUILD_DIR:-build-bench}
 OUT=${NLPSS_BENCH_OUT:-bench-output}
+DATA=${NLPSS_DATA:-../shared/data}
 cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$BUILD" -j "$(nproc)" --target nlpss_accuracy bench_local_models
+cmake --build "$BUILD" -j "$(nproc)" --target nlpss_accuracy
+ACC="$BUILD/bin/nlpss_accuracy"
 mkdir -p "$OUT"
-if [ $QUICK = 1 ]; then N=20000; SHAPES="dimpled_sphere ridged_torus blob"; SIGMAS="0.5"; SIZES="25000 50000"
-else N=50000; SHAPES="dimpled_sphere bumpy_sphere ridged_torus studded_plane blob"; SIGMAS="0.25 0.5 1"; SIZES="25000 50000 100000 173000 413000"; fi
+T_START=$(date +%s)
+{
+  echo "commit $(git rev-parse --short HEAD)$(git diff --quiet HEAD -- include benchmark test || echo ' (with local changes)')"
+  echo "started $(date -u '+%Y-%m-%d %H:%M UTC') mode $([ $QUICK = 1 ] && echo quick || echo full)$([ $LARGE = 1 ] && echo ' large')"
+  echo "cpus $(nproc), load $(cut -d' ' -f1-3 /proc/loadavg)"
+} >"$OUT/run_info.txt"
 
-: >"$OUT/accuracy.txt"
-for shape in $SHAPES; do
-  for sigma in $SIGMAS; do
-    echo "== accuracy $shape sigma=$sigma%"
-    "$BUILD/bin/nlpss_accuracy" "$shape" "$N" "$sigma" | tee -a "$OUT/accuracy.txt"
-    "$BUILD/bin/nlpss_accuracy" "$shape" "$N" "$sigma" apss=0 paper=1 exact=1 | sed 's/NLPSS/NLPSS-paper/' | tail -1 | tee -a "$OUT/accuracy.txt"
+MESHES="stanford_bunny/reconstruction/bun_zipper.ply cgal/meshes/elephant.off cgal/meshes/fandisk.off"
+if [ $QUICK = 1 ]; then
+  N=20000
+  LOCAL="methods=nlpss,apss,rimls,jet scales=4,6,9 jet_k=24,48"
+  WITH_PAPER="$LOCAL"
+  # case list: "shape sigma extra-keys"
+  CASES=("dimpled_sphere 0.5" "blob 0.5" "dimpled_sphere 0.5 density=10" "mesh:$DATA/cgal/meshes/fandisk.off 0.5")
+  THREADS_SIZES=("2 10000" "2 20000" "1 10000")
+else
+  N=50000
+  # Equal-effort sweeps: 4 scales per local model; jet 3 k x 2 iterations, bilateral 3 k x 3.
+  LOCAL="methods=nlpss,spss,imls,apss,rimls,hpss,jet,bilateral scales=4,6,9,14"
+  WITH_PAPER="methods=nlpss,paper,spss,imls,apss,rimls,hpss,jet,bilateral scales=4,6,9,14"
+  CASES=()
+  for s in dimpled_sphere bumpy_sphere ridged_torus studded_plane blob; do CASES+=("$s 0.5 paper"); done
+  for m in $MESHES; do CASES+=("mesh:$DATA/$m 0.5 paper"); done
+  for s in dimpled_sphere ridged_torus blob; do CASES+=("$s 0.5 density=10"); done
+  for sg in 1 0.25; do
+    for s in dimpled_sphere bumpy_sphere ridged_torus studded_plane blob; do CASES+=("$s $sg"); done
   done
-done
+  THREADS_SIZES=("2 25000" "2 50000" "2 100000" "1 25000" "1 50000")
+fi
+if [ $LARGE = 1 ]; then THREADS_SIZES+=("2 173000" "2 413000"); fi
 
-: >"$OUT/throughput.txt"
-for n in $SIZES; do
-  echo "== filtering time N=$n"
-  /usr/bin/time -f "peak_kib %M" "$BUILD/bin/nlpss_accuracy" dimpled_sphere "$n" 0.5 apss=0 exact_normals=1 2>&1 | grep -E "NLPSS|peak" | sed "s/^/N=$n /" | tee -a "$OUT/throughput.txt"
+# ---- throughput (before accuracy, whose last cases are the least important): whole-set NLPSS filtering, local APSS at t1 = 3 s and t0 = 15 s ----
+TP_CSV="$OUT/throughput.csv"
+echo "method,threads,N,build_s,sum_s,total_s,projections_per_s,peak_kib" >"$TP_CSV"
+for ts in "${THREADS_SIZES[@]}"; do
+  read -r th n <<<"$ts"
+  echo "== throughput N=$n threads=$th ($(date -u +%H:%M:%S))"
+  /usr/bin/time -f "%M" -o "$OUT/time.tmp" "$ACC" dimpled_sphere "$n" 0.5 methods=nlpss eval=0 threads="$th" >"$OUT/tp.tmp"
+  peak=$(tail -1 "$OUT/time.tmp")
+  # params column: build=B;sum=S, seconds column: total
+  awk -F, -v th="$th" -v n="$n" -v peak="$peak" '$2=="nlpss" && $3=="best" {
+      split($4, a, /[=;]/); printf "nlpss,%s,%s,%s,%s,%s,%.1f,%s\n", th, n, a[2], a[4], $8, n / $8, peak }' "$OUT/tp.tmp" | tee -a "$TP_CSV"
+  /usr/bin/time -f "%M" -o "$OUT/time.tmp" "$ACC" dimpled_sphere "$n" 0.5 methods=apss scales=3,15 eval=0 threads="$th" >"$OUT/tp.tmp"
+  peak=$(tail -1 "$OUT/time.tmp")
+  awk -F, -v th="$th" -v n="$n" -v peak="$peak" '$2=="apss" && $3=="sweep" {
+      sub(/t=/, "", $4); printf "apss_t%s,%s,%s,,%s,%s,%.1f,%s\n", $4, th, n, $8, $8, n / $8, peak }' "$OUT/tp.tmp" | tee -a "$TP_CSV"
 done
-"$BUILD/bin/bench_local_models" --benchmark_filter='BM_project<.*>/(25000|173000)/' --benchmark_min_time=0.2 \
-  --benchmark_format=csv >"$OUT/local_models.csv" 2>/dev/null || true
+rm -f "$OUT/time.tmp" "$OUT/tp.tmp"
 
+# ---- accuracy ----
+ACC_CSV="$OUT/accuracy.csv"
+echo "case,method,role,params,rms,p95,normal_deg,seconds,bbox_diagonal" >"$ACC_CSV"
+: >"$OUT/accuracy.log"
+for c in "${CASES[@]}"; do
+  read -r shape sigma extra <<<"$c"
+  keys="$LOCAL"
+  if [ "${extra:-}" = paper ]; then keys="$WITH_PAPER"; extra=""; fi
+  echo "== accuracy $shape sigma=$sigma% ${extra:-} ($(date -u +%H:%M:%S))"
+  rc=0
+  "$ACC" "$shape" "$N" "$sigma" $keys ${extra:-} >"$OUT/case.tmp" 2>>"$OUT/accuracy.log" || rc=$?
+  if [ $rc = 3 ]; then echo "   skipped (missing file)"; continue; fi
+  [ $rc = 0 ] || { echo "nlpss_accuracy failed ($rc) on $c" >&2; exit 1; }
+  cat "$OUT/case.tmp" >>"$OUT/accuracy.log"
+  diagonal=$(sed -n 's/^# .*bbox diagonal \([0-9.e+-]*\),.*/\1/p' "$OUT/case.tmp" | head -1)
+  grep -v -e '^#' -e '^case,' "$OUT/case.tmp" | sed "s/\$/,$diagonal/" >>"$ACC_CSV"
+  grep ',best,' "$OUT/case.tmp" | cut -d, -f2,4,5 | tr '\n' ' '; echo
+done
+rm -f "$OUT/case.tmp"
+
+echo "wall $(( $(date +%s) - T_START )) s, finished $(date -u '+%H:%M UTC')" >>"$OUT/run_info.txt"
 /usr/bin/python3 scripts/plot_bench.py "$OUT"
+cat "$OUT/run_info.txt"
 echo "== wrote $OUT/"
