@@ -28,7 +28,7 @@ ACC="$BUILD/bin/nlpss_accuracy"
 mkdir -p "$OUT"
 T_START=$(date +%s)
 {
-  echo "commit $(git rev-parse --short HEAD)$(git diff --quiet HEAD -- include benchmark test || echo ' (with local changes)')"
+  echo "commit $(git rev-parse --short HEAD)$(git diff --quiet HEAD -- include test/Non_local_point_set_surface_3/include benchmark/Non_local_point_set_surface_3/nlpss_accuracy.cpp || echo ' (with local changes)')"
   echo "started $(date -u '+%Y-%m-%d %H:%M UTC') mode $([ $QUICK = 1 ] && echo quick || echo full)$([ $LARGE = 1 ] && echo ' large')"
   echo "cpus $(nproc), load $(cut -d' ' -f1-3 /proc/loadavg)"
 } >"$OUT/run_info.txt"
