@@ -50,9 +50,10 @@ else
   for s in dimpled_sphere bumpy_sphere ridged_torus studded_plane blob; do CASES+=("$s 0.5 paper"); done
   for m in $MESHES; do CASES+=("mesh:$DATA/$m 0.5 paper"); done
   for s in dimpled_sphere ridged_torus blob; do CASES+=("$s 0.5 density=10"); done
-  for sg in 1 0.25; do
-    for s in dimpled_sphere bumpy_sphere ridged_torus studded_plane blob; do CASES+=("$s $sg"); done
-  done
+  for s in dimpled_sphere bumpy_sphere ridged_torus studded_plane blob; do CASES+=("$s 1"); done
+  # 0.25 % for two shapes only: a 50k case takes 3.5-5 minutes on the shared 2-core machine,
+  # and the whole run had to fit in about 80 minutes.
+  for s in dimpled_sphere bumpy_sphere; do CASES+=("$s 0.25"); done
   THREADS_SIZES=("2 25000" "2 50000" "2 100000" "1 25000" "1 50000")
 fi
 if [ $LARGE = 1 ]; then THREADS_SIZES+=("2 173000" "2 413000"); fi
