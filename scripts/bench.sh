@@ -7,16 +7,19 @@
 #   scripts/bench.sh [--quick] [--large]
 #     --quick  20k samples, 4 cases, 3 methods + NLPSS (under 15 minutes on 2 cores)
 #     --large  adds the paper's 173k and 413k sizes to the throughput runs (about 30 minutes more)
+#     --resume continue an interrupted run in the same output directory: keeps throughput.csv
+#              if it has results, skips the accuracy cases listed in cases_done.txt
 # Environment: NLPSS_BUILD_DIR (default build-bench), NLPSS_BENCH_OUT (default bench-output),
 # NLPSS_DATA (default ../shared/data).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-QUICK=0; LARGE=0
+QUICK=0; LARGE=0; RESUME=0
 for a in "$@"; do
   case "$a" in
     --quick) QUICK=1 ;;
     --large) LARGE=1 ;;
-    *) echo "usage: $0 [--quick] [--large]" >&2; exit 2 ;;
+    --resume) RESUME=1 ;;
+    *) echo "usage: $0 [--quick] [--large] [--resume]" >&2; exit 2 ;;
   esac
 done
 BUILD=${NLPSS_BUILD_DIR:-build-bench}
@@ -26,12 +29,14 @@ cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$BUILD" -j "$(nproc)" --target nlpss_accuracy
 ACC="$BUILD/bin/nlpss_accuracy"
 mkdir -p "$OUT"
+[ $RESUME = 1 ] || : >"$OUT/run_info.txt"
 T_START=$(date +%s)
 {
+  [ $RESUME = 1 ] && echo "resumed:"
   echo "commit $(git rev-parse --short HEAD)$(git diff --quiet HEAD -- include test/Non_local_point_set_surface_3/include benchmark/Non_local_point_set_surface_3/nlpss_accuracy.cpp || echo ' (with local changes)')"
   echo "started $(date -u '+%Y-%m-%d %H:%M UTC') mode $([ $QUICK = 1 ] && echo quick || echo full)$([ $LARGE = 1 ] && echo ' large')"
   echo "cpus $(nproc), load $(cut -d' ' -f1-3 /proc/loadavg)"
-} >"$OUT/run_info.txt"
+} >>"$OUT/run_info.txt"
 
 MESHES="stanford_bunny/reconstruction/bun_zipper.ply cgal/meshes/elephant.off cgal/meshes/fandisk.off"
 if [ $QUICK = 1 ]; then
@@ -49,19 +54,20 @@ else
   CASES=()
   for s in dimpled_sphere bumpy_sphere ridged_torus studded_plane blob; do CASES+=("$s 0.5 paper"); done
   for m in $MESHES; do CASES+=("mesh:$DATA/$m 0.5 paper"); done
-  for s in dimpled_sphere ridged_torus blob; do CASES+=("$s 0.5 density=10"); done
-  for s in dimpled_sphere bumpy_sphere ridged_torus studded_plane blob; do CASES+=("$s 1"); done
-  # 0.25 % for two shapes only: a 50k case takes 3.5-5 minutes on the shared 2-core machine,
-  # and the whole run had to fit in about 80 minutes.
-  for s in dimpled_sphere bumpy_sphere; do CASES+=("$s 0.25"); done
+  # Fewer non-uniform and sigma 1 / 0.25 % cases: a 50k case takes 4 to 6 minutes on the shared
+  # 2-core machine, and the whole run had to fit in about 100 minutes.
+  CASES+=("dimpled_sphere 0.5 density=10")
+  for s in dimpled_sphere ridged_torus blob; do CASES+=("$s 1"); done
+  for s in dimpled_sphere ridged_torus; do CASES+=("$s 0.25"); done
   THREADS_SIZES=("2 25000" "2 50000" "2 100000" "1 25000" "1 50000")
 fi
 if [ $LARGE = 1 ]; then THREADS_SIZES+=("2 173000" "2 413000"); fi
 
 # ---- throughput (before accuracy, whose last cases are the least important): whole-set NLPSS filtering, local APSS at t1 = 3 s and t0 = 15 s ----
 TP_CSV="$OUT/throughput.csv"
-echo "method,threads,N,build_s,sum_s,total_s,projections_per_s,peak_kib" >"$TP_CSV"
-for ts in "${THREADS_SIZES[@]}"; do
+if [ $RESUME = 1 ] && [ "$(wc -l <"$TP_CSV" 2>/dev/null || echo 0)" -gt 1 ]; then THREADS_SIZES=(); else
+echo "method,threads,N,build_s,sum_s,total_s,projections_per_s,peak_kib" >"$TP_CSV"; fi
+for ts in "${THREADS_SIZES[@]+"${THREADS_SIZES[@]}"}"; do
   read -r th n <<<"$ts"
   echo "== throughput N=$n threads=$th ($(date -u +%H:%M:%S))"
   /usr/bin/time -f "%M" -o "$OUT/time.tmp" "$ACC" dimpled_sphere "$n" 0.5 methods=nlpss eval=0 threads="$th" >"$OUT/tp.tmp"
@@ -78,9 +84,13 @@ rm -f "$OUT/time.tmp" "$OUT/tp.tmp"
 
 # ---- accuracy ----
 ACC_CSV="$OUT/accuracy.csv"
-echo "case,method,role,params,rms,p95,normal_deg,seconds,bbox_diagonal" >"$ACC_CSV"
-: >"$OUT/accuracy.log"
+if [ $RESUME = 0 ]; then
+  echo "case,method,role,params,rms,p95,normal_deg,seconds,bbox_diagonal" >"$ACC_CSV"
+  : >"$OUT/accuracy.log"; : >"$OUT/cases_done.txt"
+fi
+touch "$OUT/cases_done.txt"
 for c in "${CASES[@]}"; do
+  if grep -qxF "$c" "$OUT/cases_done.txt"; then echo "== done already: $c"; continue; fi
   read -r shape sigma extra <<<"$c"
   keys="$LOCAL"
   if [ "${extra:-}" = paper ]; then keys="$WITH_PAPER"; extra=""; fi
@@ -93,6 +103,7 @@ for c in "${CASES[@]}"; do
   diagonal=$(sed -n 's/^# .*bbox diagonal \([0-9.e+-]*\),.*/\1/p' "$OUT/case.tmp" | head -1)
   grep -v -e '^#' -e '^case,' "$OUT/case.tmp" | sed "s/\$/,$diagonal/" >>"$ACC_CSV"
   grep ',best,' "$OUT/case.tmp" | cut -d, -f2,4,5 | tr '\n' ' '; echo
+  echo "$c" >>"$OUT/cases_done.txt"
 done
 rm -f "$OUT/case.tmp"
 
