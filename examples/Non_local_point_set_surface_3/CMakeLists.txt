@@ -32,6 +32,14 @@ if(BUILD_TESTING)
   set_tests_properties(nlpss_cli PROPERTIES LABELS cli TIMEOUT 300)
 endif()
 
-# The reconstruction example (one call, then make_surface_mesh on the implicit function).
-add_executable(nlpss_surface_reconstruction nlpss_surface_reconstruction.cpp)
-target_link_libraries(nlpss_surface_reconstruction PRIVATE CGAL::Non_local_point_set_surface_3)
+# The reconstruction examples: one call; make_surface_mesh on the implicit function; parallel
+# Mesh_3. Each runs on its built-in samples in the test suite (label "examples").
+foreach(example nlpss_surface_reconstruction nlpss_surface_mesher nlpss_mesh_3)
+  add_executable(${example} ${example}.cpp)
+  target_link_libraries(${example} PRIVATE CGAL::Non_local_point_set_surface_3)
+  if(BUILD_TESTING)
+    add_test(NAME example_${example} COMMAND ${example} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(example_${example} PROPERTIES LABELS examples TIMEOUT 300
+                         FAIL_REGULAR_EXPRESSION " 0 faces")
+  endif()
+endforeach()

@@ -1,5 +1,9 @@
-// Reconstruction with the non-local point set surface: one call (Surface_mesher), then the
-// same function meshed with CGAL's make_surface_mesh directly, as for Poisson.
+// Copyright (c) 2026 The NLPSS package authors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// Reconstruction with the non-local point set surface in one call, as
+// poisson_surface_reconstruction_delaunay. Meshing the implicit function yourself:
+// nlpss_surface_mesher.cpp (Surface_mesher) and nlpss_mesh_3.cpp (parallel Mesh_3).
 //   nlpss_surface_reconstruction [input.xyz (points with oriented normals)] [output.off]
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/nlpss_surface_reconstruction_delaunay.h>
@@ -36,7 +40,7 @@ int main(int argc, char** argv)
     }
   }
 
-  // 1. One call: NLPSS (default parameters), Surface_mesher, criteria relative to the spacing.
+  // NLPSS (default parameters), Surface_mesher, criteria relative to the spacing.
   Mesh mesh;
   CGAL::NLPSS::Reconstruction_report report;
   const bool ok = CGAL::nlpss_surface_reconstruction_delaunay(
@@ -50,22 +54,5 @@ int main(int argc, char** argv)
             << (report.closed ? "closed" : "with borders") << "; NLPSS " << report.build_seconds << " s, meshing "
             << report.mesh_seconds << " s (" << report.evaluations << " evaluations)\n";
   CGAL::IO::write_polygon_mesh(argc > 2 ? argv[2] : "nlpss.off", mesh, CGAL::parameters::stream_precision(17));
-
-  // 2. The design card's user: the NLPSS as an ImplicitFunction for make_surface_mesh.
-  using NLPSS = CGAL::Non_local_point_set_surface_3<K>;
-  const NLPSS surface(points, CGAL::NLPSS::Parameters(), CGAL::parameters::point_map(pm).normal_map(nm));
-  const CGAL::Point_set_surface_implicit_function_3<NLPSS> f(surface);  // cheap to copy
-  using Tr = CGAL::Surface_mesh_default_triangulation_3;
-  Tr tr;
-  CGAL::Surface_mesh_complex_2_in_triangulation_3<Tr> c2t3(tr);
-  const double s = surface.samples().average_spacing();
-  const Point inner = f.get_inner_point();  // f(inner) < 0, as Implicit_surface_3 requires
-  const K::Sphere_3 bs = f.bounding_sphere();
-  const double R = std::sqrt(CGAL::squared_distance(inner, bs.center())) + std::sqrt(bs.squared_radius());
-  CGAL::Implicit_surface_3<K, std::function<K::FT(Point)>> implicit_surface(f, K::Sphere_3(inner, R * R), 0.01 * s / R);
-  const CGAL::Surface_mesh_default_criteria_3<Tr> criteria(25., 3 * s, 0.2 * s);
-  CGAL::make_surface_mesh(c2t3, implicit_surface, criteria, CGAL::Manifold_with_boundary_tag());
-  std::cout << "make_surface_mesh: " << c2t3.number_of_facets() << " facets, " << f.number_of_evaluations()
-            << " evaluations\n";
   return 0;
 }
