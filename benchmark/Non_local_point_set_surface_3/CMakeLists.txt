@@ -25,3 +25,13 @@ if(benchmark_FOUND)
 else()
   message(STATUS "Google Benchmark not found: bench_local_models skipped")
 endif()
+
+# Reconstruction benchmark (issue 4): evaluations per second and meshing time versus N.
+add_executable(bench_reconstruction bench_reconstruction.cpp)
+target_include_directories(bench_reconstruction PRIVATE ${NLPSS_TEST_INCLUDE})
+target_link_libraries(bench_reconstruction PRIVATE CGAL::Non_local_point_set_surface_3)
+if(BUILD_TESTING)
+  add_test(NAME bench_reconstruction_smoke COMMAND bench_reconstruction 1500 model=apss evals=200 radius=6)
+  set_tests_properties(bench_reconstruction_smoke PROPERTIES LABELS "core" TIMEOUT 120
+                       PASS_REGULAR_EXPRESSION "vertex_rms_pc [0-9.]+")
+endif()

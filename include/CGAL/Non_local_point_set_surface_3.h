@@ -56,8 +56,9 @@ height patches sampled on S_t0's tangent plane from the fine surface S_t1:
 - eq. (10): Pi_NL(x) = Pi^t0(x) + m_NL(x) n^t0.
 
 The descriptor and the spatial kernel are taken at x* = Pi^t0(x), so Pi_NL(x) is a
-single step and idempotent (moving along n^t0 does not change x*). The sum over all samples
-is exact (O(N) per evaluation).
+single step and idempotent (moving along n^t0 does not change x*). The sum over the samples is
+indexed by default (`NLPSS::Parameters::exact_sum`); away from the samples m_NL(x*) can be
+interpolated from the samples' values, for fast meshing (`NLPSS::Parameters::evaluation`).
 
 The object is immutable after construction, cheap to copy (shared state) and its const
 member functions are thread safe.
@@ -144,6 +145,11 @@ public:
     e.base_point = c.point;
     e.normal = c.normal;
     e.coarse_value = (x - c.point).dot(c.normal);
+    if (!m->mnl.empty()) {  // Evaluation::interpolated
+      e.displacement = m->interpolated_mean(c.point);
+      e.value = e.coarse_value - e.displacement;
+      return e;
+    }
     thread_local std::vector<float> d;
     {
       // At a sample, its patch is the leave-one-out one, as in project_sample().
@@ -183,7 +189,7 @@ public:
   NLPSS::PSS_projection project_sample(std::size_t i) const
   {
     NLPSS::PSS_projection r;
-    const double mnl = m->non_local_mean_of_sample(i);
+    const double mnl = non_local_displacement(i);
     r.point = m->base[i] + mnl * m->base_n[i];
     r.normal = m->base_n[i];
     r.flags = m->base_flags[i];
@@ -191,7 +197,8 @@ public:
     return r;
   }
   /// m_NL(p_i).
-  double non_local_displacement(std::size_t i) const { return m->non_local_mean_of_sample(i); }
+  double non_local_displacement(std::size_t i) const
+  { return m->mnl.empty() ? m->non_local_mean_of_sample(i) : m->mnl[i]; }
   /// f_NL(p_i) = m(p_i) - m_NL(p_i): the outlier score of eq. (13) is its absolute value.
   double value_at_sample(std::size_t i) const { return m->disp[i] - non_local_displacement(i); }
 
@@ -235,6 +242,7 @@ private:
     std::vector<unsigned> base_flags;
     std::vector<double> disp;    // m(p_i), eq. (4)
     std::vector<double> value;   // the averaged value: m(p_i) or -M_i(0,0)
+    std::vector<double> mnl;     // m_NL(p_i) of every sample (Evaluation::interpolated only)
     std::vector<float> desc;     // P x N, structure of arrays (vectorised distance loop)
     std::vector<float> desc_norm;
 
@@ -342,8 +350,10 @@ private:
       compute_descriptor(c, nn, d.data(), 1);
     }
 
-    void build(const Callback& cb)
+    void build(const Callback& user_cb)
     {
+      const bool interpolated = prm.evaluation == NLPSS::Evaluation::interpolated;
+      const Callback cb = interpolated ? NLPSS::internal::sub_callback(user_cb, 0, 0.6) : user_cb;
       base.resize(N); base_n.resize(N); base_flags.resize(N); disp.resize(N); value.resize(N);
       desc.assign(std::size_t(P) * N, 0.f);
       const PSS_sample_set_3& S = *samples;
@@ -390,7 +400,34 @@ private:
         if (!ok2) throw NLPSS::Operation_cancelled();
         if (indexed) make_index(desc2, rows2, index2);
       }
-      if (cb && !cb(1.0)) throw NLPSS::Operation_cancelled();
+      if (interpolated) {
+        std::vector<double> values(N);
+        const bool ok3 = NLPSS::internal::parallel_for<ConcurrencyTag>(
+            N, [&](std::size_t i) { values[i] = non_local_mean_of_sample(i); },
+            NLPSS::internal::sub_callback(user_cb, 0.6, 1.0));
+        if (!ok3) throw NLPSS::Operation_cancelled();
+        mnl = std::move(values);  // non-empty from here on: evaluations interpolate
+      }
+      if (user_cb && !user_cb(1.0)) throw NLPSS::Operation_cancelled();
+    }
+
+    // Evaluation::interpolated: m_NL at a point c of S_t0 from the 8 nearest samples'
+    // m_NL(p_j), weights (1 - d^2 / d_8^2)^2 (zero for the 8th: continuous in c). A weighted
+    // mean, not a least-squares plane: the plane (12 neighbours) was measured worse (mesh RMS
+    // 1.26 x the exact evaluation's on dimples, against 1.19 x for the mean), the error is the
+    // variance of the samples' m_NL rather than the flattening of the relief.
+    double interpolated_mean(const Vector3& c) const
+    {
+      thread_local std::vector<NLPSS::Neighbor> nb;
+      samples->k_nearest(c, 8, nb);
+      const double dk2 = nb.back().second;
+      double sw = 0, sv = 0;
+      for (const auto& q : nb) {
+        const double a = dk2 > 0 ? 1 - q.second / dk2 : 0;
+        sw += a * a;
+        sv += a * a * mnl[q.first];
+      }
+      return sw > 0 ? sv / sw : mnl[nb.front().first];  // all 8 equidistant: the nearest
     }
 
     void estimate_noise()

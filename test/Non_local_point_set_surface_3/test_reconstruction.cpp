@@ -353,6 +353,51 @@ TEST(Reconstruction, ReliefNlpssAgainstApssBestScale)
   // The filtering tests (test_nlpss.cpp, NLPSS_accuracy) guard NLPSS <= 1.3 x the best APSS:
   // the mesh must not lose more than that.
   EXPECT_LE(e.rms, 1.3 * best_apss);
+
+  // The interpolated evaluation (fast meshing): same guard against APSS; measured 1.04-1.2 x
+  // the exact evaluation's mesh RMS (reconstruction manual), guarded at 1.3 x.
+  CGAL::NLPSS::Parameters fast;
+  fast.evaluation = CGAL::NLPSS::Evaluation::interpolated;
+  SM mesh_fast;
+  Reconstruction_report rep_fast;
+  ASSERT_TRUE(CGAL::point_set_surface_reconstruction_delaunay(NLPSS_surface(in.samples, fast), mesh_fast,
+                                                              crit.report(&rep_fast)));
+  const Mesh_errors ef = compare(mesh_fast, in);
+  print("dimpled NLPSS interpolated Mesh_3", rep_fast, ef);
+  std::printf("dimpled sphere: interpolated / exact evaluation: mesh RMS ratio %.3f, time ratio %.3f\n",
+              ef.rms / e.rms, rep_fast.mesh_seconds / rep.mesh_seconds);
+  expect_closed_manifold(mesh_fast, 2);
+  EXPECT_LE(ef.hausdorff, 0.01);
+  EXPECT_LE(ef.rms, 1.3 * best_apss);
+  EXPECT_LE(ef.rms, 1.3 * e.rms);
+}
+
+TEST(ReconstructionFunction, InterpolatedEvaluationMatchesExactAtSamples)
+{
+  const Input in = make_input("dimpled_sphere", 2500, 0.003, 3);
+  CGAL::NLPSS::Parameters fast;
+  fast.evaluation = CGAL::NLPSS::Evaluation::interpolated;
+  const NLPSS_surface exact(in.samples, CGAL::NLPSS::Parameters()), interp(in.samples, fast);
+  // The samples' m_NL are those of the exact surface, bit for bit (precomputed once).
+  for (std::size_t i = 0; i < in.samples->size(); i += 97)
+    EXPECT_EQ(interp.non_local_displacement(i), exact.non_local_displacement(i));
+  // Off the samples, f differs by the interpolation of m_NL over 8 neighbours: a fraction
+  // of the noise (RMS; measured 0.23 sigma), and f keeps its sign far from the zero set.
+  const double sigma = 0.003 * in.diag;
+  double s2 = 0;
+  int count = 0;
+  for (std::size_t i = 0; i < in.samples->size(); i += 13) {
+    for (double u : {-1.0, -0.3, 0.4, 1.0}) {
+      const CGAL::NLPSS::Vector3 x = in.samples->point(i) + u * 3 * sigma * in.samples->normal(i);
+      const double fe = exact.evaluate(x).value, fi = interp.evaluate(x).value;
+      s2 += (fe - fi) * (fe - fi);
+      ++count;
+      if (std::abs(fe) > 2 * sigma) EXPECT_EQ(fe > 0, fi > 0);
+    }
+  }
+  const double rms = std::sqrt(s2 / count);
+  std::printf("interpolated vs exact f_NL off the samples: RMS difference %.3g sigma\n", rms / sigma);
+  EXPECT_LE(rms, 0.5 * sigma);
 }
 
 TEST(Reconstruction, OpenHemisphereIsTrimmed)

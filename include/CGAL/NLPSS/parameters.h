@@ -36,6 +36,23 @@ enum class Estimator {
   patch_centre
 };
 
+/// \ingroup PkgNLPSSRef
+/// How f_NL is evaluated at a point x that is not a sample (meshing, `project(x)`). Both take
+/// the non-local mean at x* = Pi^t0(x) (eq. 10-11), so f_NL(x) = f^t0(x) - m_NL(x*) and m_NL
+/// is a field on S_t0.
+enum class Evaluation {
+  /// m_NL(x*) from the patch at x* and its own non-local mean (eq. 11 as written): the cost of
+  /// one projection of a sample per evaluation.
+  exact,
+  /// m_NL(x*) interpolated from the samples' m_NL(p_i), computed once by the construction
+  /// (one more pass over the samples): `sum_j w_j m_NL(p_j) / sum_j w_j` over the 8 samples
+  /// nearest to x*, `w_j = (1 - d_j^2 / d_8^2)^2` (continuous in x). The cost of one coarse
+  /// projection per evaluation, about 10 times less than `exact`; the zero set passes near
+  /// the filtered samples. Less accurate: mesh RMS to the truth 1.04-1.2 x that of `exact`
+  /// on a fine relief (measured in the reconstruction manual).
+  interpolated
+};
+
 /*!
 \ingroup PkgNLPSSRef
 \brief The parameters of the non-local point set surface (the arguments that CGAL's closed
@@ -92,6 +109,8 @@ struct Parameters
   /// by the inverse sampling rate, an unbiased estimate of the rest of the sum).
   int tail_samples = 4096;
   int index_dimension = 8;
+  /// Evaluation away from the samples (see `Evaluation`).
+  Evaluation evaluation = Evaluation::exact;
 
   /// The paper's formulation: eq. (5) on raw displacements, gradient orientation (eq. 7).
   static Parameters paper()

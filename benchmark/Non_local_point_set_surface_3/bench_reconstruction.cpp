@@ -1,0 +1,111 @@
+// Copyright (c) 2026 The NLPSS package authors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// Reconstruction benchmark: evaluations per second of the implicit function and meshing time
+// of nlpss_surface_reconstruction_delaunay, on noisy samples of a ground-truth shape.
+//   bench_reconstruction N [shape=bumpy_sphere] [sigma=0.5] [model=nlpss|apss] [mesher=sm|m3]
+//                          [eval=exact|interpolated] [radius=4] [evals=2000] [mesh=0|1] [out=FILE.off]
+// One line per measurement, "key value" pairs, for scripts/bench.sh.
+#include <CGAL/APSS_surface_3.h>
+#include <CGAL/Non_local_point_set_surface_3.h>
+#include <CGAL/nlpss_surface_reconstruction_delaunay.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/boost/graph/IO/polygon_mesh_io.h>
+#include <nlpss_test_shapes.h>
+
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <string>
+
+using namespace nlpss_test;
+using Clock = std::chrono::steady_clock;
+static double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// Evaluations per second of f at points within t1 of the samples (where the meshers call it),
+// on one thread and on all threads.
+template <class Function>
+void measure_evaluations(const Function& f, std::size_t count, const char* label)
+{
+  const CGAL::PSS_sample_set_3& S = f.samples();
+  std::vector<CGAL::NLPSS::Vector3> x(count);
+  Rng rng(7);
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::size_t i = (k * S.size()) / count;
+    x[k] = S.point(i) + (2 * rng.uniform() - 1) * 3 * S.average_spacing() * S.normal(i);
+  }
+  std::vector<double> v(count);
+  CGAL::NLPSS::internal::parallel_for<CGAL::Parallel_tag>(16, [&](std::size_t k) { v[k] = f.value(x[k]); });  // warm-up
+  auto t = Clock::now();
+  CGAL::NLPSS::internal::parallel_for<CGAL::Sequential_tag>(count / 4, [&](std::size_t k) { v[k] = f.value(x[k]); });
+  const double one = double(count / 4) / since(t);
+  t = Clock::now();
+  CGAL::NLPSS::internal::parallel_for<CGAL::Parallel_tag>(count, [&](std::size_t k) { v[k] = f.value(x[k]); });
+  const double all = double(count) / since(t);
+  std::printf("%s evals_per_s_1thread %.1f evals_per_s_all %.1f\n", label, one, all);
+}
+
+template <class Surface>
+int run(const Surface& surface, double build_s, const Ground_truth& gt, double diag,
+        std::map<std::string, std::string>& kv, const char* label)
+{
+  const auto f = CGAL::make_point_set_surface_implicit_function_3(surface);
+  std::printf("%s build_s %.2f\n", label, build_s);
+  measure_evaluations(f, std::size_t(std::stoul(kv["evals"])), label);
+  if (kv["mesh"] == "0") return 0;
+  CGAL::Surface_mesh<Point> mesh;
+  CGAL::NLPSS::Reconstruction_report rep;
+  const auto mesher = kv["mesher"] == "m3" ? CGAL::NLPSS::Mesher::mesh_3 : CGAL::NLPSS::Mesher::surface_mesher;
+  const bool ok = CGAL::point_set_surface_reconstruction_delaunay(
+      f, mesh, CGAL::NLPSS::parameters::facet_radius(std::stod(kv["radius"])).mesher(mesher).report(&rep));
+  if (!ok) { std::fprintf(stderr, "meshing failed: %s\n", rep.message.c_str()); return 1; }
+  double s2 = 0;
+  for (auto v : vertices(mesh)) s2 += std::pow(gt.distance(mesh.point(v)), 2);
+  std::printf("%s mesher %s vertices %zu faces %zu closed %d evaluations %zu mesh_s %.2f normals_s %.2f "
+              "evals_per_s_meshing %.1f vertex_rms_pc %.4f\n",
+              label, kv["mesher"].c_str(), rep.number_of_vertices, rep.number_of_faces, int(rep.closed),
+              rep.evaluations, rep.mesh_seconds, rep.normal_seconds, double(rep.evaluations) / rep.mesh_seconds,
+              100 * std::sqrt(s2 / double(mesh.number_of_vertices())) / diag);
+  if (kv.count("out")) CGAL::IO::write_polygon_mesh(kv["out"], mesh, CGAL::parameters::stream_precision(17));
+  return 0;
+}
+
+int main(int argc, char** argv)
+{
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: %s N [shape=bumpy_sphere] [sigma=0.5] [model=nlpss|apss] [mesher=sm|m3] "
+                         "[eval=exact|interpolated] [radius=4] [evals=2000] [mesh=0|1] [out=FILE.off]\n", argv[0]);
+    return 2;
+  }
+  std::map<std::string, std::string> kv{{"shape", "bumpy_sphere"}, {"sigma", "0.5"}, {"model", "nlpss"},
+                                        {"mesher", "sm"}, {"radius", "4"}, {"evals", "2000"}, {"mesh", "1"}, {"eval", "default"}};
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    const auto e = a.find('=');
+    if (e == std::string::npos) { std::fprintf(stderr, "not key=value: %s\n", argv[i]); return 2; }
+    kv[a.substr(0, e)] = a.substr(e + 1);
+  }
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // one line per measurement, as it happens
+  const std::size_t N = std::stoul(argv[1]);
+  const Mesh shape = make_shape(kv["shape"]);
+  const double diag = bbox_diagonal(shape);
+  const Ground_truth gt(shape);
+  const Point_list pts = sample(shape, N, std::stod(kv["sigma"]) / 100 * diag, 1);
+  const auto samples = std::make_shared<const CGAL::PSS_sample_set_3>(pts, np());
+  char label[128];
+  std::snprintf(label, sizeof label, "%s N %zu sigma %s model %s eval %s", kv["shape"].c_str(), N,
+                kv["sigma"].c_str(), kv["model"].c_str(), kv["eval"].c_str());
+  try {
+    const auto t = Clock::now();
+    if (kv["model"] == "apss")  // at the NLPSS default coarse scale t0
+      return run(CGAL::APSS_surface_3<K>(samples, CGAL::NLPSS::Parameters().t0), 0.0, gt, diag, kv, label);
+    CGAL::NLPSS::Parameters prm;
+    if (kv["eval"] == "interpolated") prm.evaluation = CGAL::NLPSS::Evaluation::interpolated;
+    else if (kv["eval"] == "exact") prm.evaluation = CGAL::NLPSS::Evaluation::exact;
+    const CGAL::Non_local_point_set_surface_3<K> nl(samples, prm);
+    return run(nl, since(t), gt, diag, kv, label);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+}
