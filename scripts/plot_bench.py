@@ -191,7 +191,7 @@ if tp:
     plt.savefig(f"{out}/bench_throughput.png", dpi=80)
     plt.close()
     lines.append("### Throughput (dimpled sphere, sigma 0.5 %; whole-set filtering, construction included)\n")
-    lines.append("| method | threads | N | build (s) | sum (s) | total (s) | projections/s | peak memory (MB) |")
+    lines.append("| method | threads | N | build (s) | sum (s) | total (s) | projections/s | peak memory (MiB) |")
     lines.append("|---|---|---|---|---|---|---|---|")
     for r in tp:
         lines.append(f"| {r['method'].replace('apss_t', 'local APSS t = ') + (' s' if r['method'] != 'nlpss' else '')} "
