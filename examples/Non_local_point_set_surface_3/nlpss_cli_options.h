@@ -46,6 +46,8 @@ struct Options
   std::optional<int> patch_resolution;
   std::optional<double> alpha;
   bool exact = false;
+  // reconstruct: how f_NL is evaluated off the samples (CGAL::NLPSS::Evaluation).
+  std::string evaluation = "interpolated";
   // Run.
   int threads = 0;
   std::uint64_t seed = 0;
@@ -120,7 +122,9 @@ inline std::string command_help(const std::string& c)
   std::string u;
   if (c == "smooth") u = "Usage: nlpss smooth IN OUT [OPTIONS]\nProjects every sample onto the NLPSS (paper section IV.D), or onto the local model with --local.\n";
   else if (c == "reconstruct") u = "Usage: nlpss reconstruct IN MESH [OPTIONS]\nMeshes the zero set of the NLPSS (or of the local model with --local); MESH is .off, .ply or .obj.\n"
-                                   "  --mesher M           mesh_3 (default; parallel with TBB) or surface_mesher\n";
+                                   "  --mesher M           mesh_3 (default; parallel with TBB) or surface_mesher\n"
+                                   "  --evaluation E       f_NL off the samples: interpolated (default; from the samples' m_NL,\n"
+                                   "                       about 15x faster meshing) or exact (eq. 11 at every mesher call)\n";
   else if (c == "enhance") u = "Usage: nlpss enhance IN OUT --beta B [OPTIONS]\nDetail enhancement (eq. 12): p = Pi^t0(p) + B m_NL(p) n; B > 1 enhances, B = 1 is smoothing.\n"
                                "  --beta B             enhancement factor (required)\n";
   else if (c == "outliers") u = "Usage: nlpss outliers IN OUT [--fmax L | --percent P] [--remove] [OPTIONS]\n"
@@ -247,6 +251,11 @@ inline Options parse(int argc, char** argv)
       o.mesher = next();
       if (o.mesher != "mesh_3" && o.mesher != "surface_mesher") throw Usage_error("unknown mesher '" + o.mesher + "' (mesh_3, surface_mesher)");
     }
+    else if (a == "--evaluation" && o.command == "reconstruct") {
+      o.evaluation = next();
+      if (o.evaluation != "interpolated" && o.evaluation != "exact")
+        throw Usage_error("unknown evaluation '" + o.evaluation + "' (interpolated, exact)");
+    }
     else if (a.size() > 1 && a[0] == '-') throw Usage_error("unknown option '" + a + "'" + (o.command.empty() ? "" : " for " + o.command));
     else positional.push_back(a);
   }
@@ -287,6 +296,8 @@ inline CGAL::NLPSS::Parameters make_parameters(const Options& o)
   if (o.patch_resolution) p.patch_resolution = *o.patch_resolution;
   if (o.alpha) p.alpha = *o.alpha;
   p.exact_sum = o.exact;
+  if (o.command == "reconstruct")
+    p.evaluation = o.evaluation == "exact" ? CGAL::NLPSS::Evaluation::exact : CGAL::NLPSS::Evaluation::interpolated;
   return p;  // h needs the spacing: see resolve_h()
 }
 

@@ -139,6 +139,8 @@ run(outliers_remove_fmax 0 OUTPUT kept_f.ply ARGS outliers small.ply kept_f.ply 
 run(reconstruct_off 0 REGEX "vertices" OUTPUT mesh.off ARGS reconstruct small.ply mesh.off)
 run(reconstruct_local_obj 0 OUTPUT mesh.obj ARGS reconstruct small.ply mesh.obj --local --seed 7 --quiet)
 run(reconstruct_ply_surface_mesher 0 OUTPUT mesh.ply ARGS reconstruct small.ply mesh.ply --local --mesher surface_mesher --quiet)
+run(reconstruct_exact_evaluation 0 OUTPUT mesh_exact.off ARGS reconstruct small.ply mesh_exact.off --evaluation exact --quiet)
+run(reconstruct_bad_evaluation 2 REGEX "unknown evaluation" NO_OUTPUT mesh_bad.off ARGS reconstruct small.ply mesh_bad.off --evaluation fast)
 
 # Output content: the samples' count and order, normals and the input's other properties.
 file(READ "${WORK}/smooth_a.ply" head LIMIT 600)
