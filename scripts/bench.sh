@@ -109,5 +109,7 @@ rm -f "$OUT/case.tmp"
 
 echo "wall $(( $(date +%s) - T_START )) s, finished $(date -u '+%H:%M UTC')" >>"$OUT/run_info.txt"
 /usr/bin/python3 scripts/plot_bench.py "$OUT"
+# One rendering per shape (doc/fig/bench_renderings.png).
+NLPSS_BUILD_DIR="$BUILD" NLPSS_BENCH_OUT="$OUT" scripts/render_cases.sh $([ $QUICK = 1 ] && echo 10000 || echo 20000)
 cat "$OUT/run_info.txt"
 echo "== wrote $OUT/"

@@ -185,7 +185,8 @@ public:
     return r;
   }
 
-  /// Pi_NL(p_i) with the precomputed descriptor of sample i (equal to `project(point(i))`).
+  /// Pi_NL(p_i) with the precomputed descriptor of sample i (equal to `project(point(i))` with
+  /// `Evaluation::exact`; with `Evaluation::interpolated` the same value, precomputed).
   NLPSS::PSS_projection project_sample(std::size_t i) const
   {
     NLPSS::PSS_projection r;

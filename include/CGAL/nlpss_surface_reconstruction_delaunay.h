@@ -492,6 +492,10 @@ bool point_set_surface_reconstruction_delaunay(const SurfaceOrFunction& surface,
 surface, mirroring `poisson_surface_reconstruction_delaunay()`: builds
 `Non_local_point_set_surface_3<K>` with `nlpss_parameters` (progress of the construction to
 the callback's first 40%), then meshes as `point_set_surface_reconstruction_delaunay()`.
+Every oracle call of the mesher evaluates f_NL: with the default `NLPSS::Evaluation::exact`
+that is a non-local sum per call (25 minutes of meshing for 25 000 samples on two cores); set
+`nlpss_parameters.evaluation = NLPSS::Evaluation::interpolated` for large inputs (15 times
+faster meshing, the same accuracy at that size; see the user manual).
 
 \tparam PointRange a model of `ConstRange`.
 \tparam PolygonMesh a model of `MutableFaceGraph` (tested: `Surface_mesh`, `Polyhedron_3`).
