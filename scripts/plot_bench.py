@@ -45,6 +45,11 @@ def parse(case):
     f = case.split(";")
     return f[0], int(f[1][2:]), float(f[2][6:]), f[3]
 
+def row_label(case):
+    """The first cell of a table row: shape, sigma and the sampling if not uniform."""
+    shape, _, sigma, sampling = parse(case)
+    return f"| {shape} {sigma:g} %{'' if sampling == 'uniform' else ' ' + sampling} | "
+
 
 def pc(row, diag, key="rms"):
     return 100 * row[key] / diag
@@ -140,7 +145,6 @@ if cases:
     lines.append("| case | " + " | ".join(LABEL[m] for m in ms) + " |")
     lines.append("|---|" + "---|" * len(ms))
     for k, c in cases.items():
-        shape, n, sigma, sampling = parse(k)
         b = best_local(c)
         cells = []
         for m in ms:
@@ -151,22 +155,20 @@ if cases:
             if m in LOCAL and c[m]["params"]:
                 v += f" ({c[m]['params'].replace(';', ', ')})"
             cells.append(f"**{v}**" if c[m] is b else v)
-        lines.append(f"| {shape} {sigma:g} %{'' if sampling == 'uniform' else ' ' + sampling} | " + " | ".join(cells) + " |")
+        lines.append(row_label(k) + " | ".join(cells) + " |")
     lines.append("")
     lines.append("### Mean normal error (degrees; same settings as above)\n")
     lines.append("| case | noisy (jet 18) | " + " | ".join(LABEL[m] for m in ms) + " |")
     lines.append("|---|---|" + "---|" * len(ms))
     for k, c in cases.items():
-        shape, n, sigma, sampling = parse(k)
-        lines.append(f"| {shape} {sigma:g} %{'' if sampling == 'uniform' else ' ' + sampling} | {c['input']['normal_deg']:.1f} | "
+        lines.append(row_label(k) + f"{c['input']['normal_deg']:.1f} | "
                      + " | ".join(f"{c[m]['normal_deg']:.1f}" if m in c else "" for m in ms) + " |")
     lines.append("")
     lines.append("### Seconds per run (2 threads; best setting; local models include the kd-tree build)\n")
     lines.append("| case | " + " | ".join(LABEL[m] for m in ms) + " |")
     lines.append("|---|" + "---|" * len(ms))
     for k, c in cases.items():
-        shape, n, sigma, sampling = parse(k)
-        lines.append(f"| {shape} {sigma:g} %{'' if sampling == 'uniform' else ' ' + sampling} | "
+        lines.append(row_label(k)
                      + " | ".join(f"{c[m]['seconds']:.1f}" if m in c else "" for m in ms) + " |")
     lines.append("")
 

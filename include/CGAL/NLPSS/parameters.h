@@ -48,7 +48,7 @@ enum class Evaluation {
   /// (one more pass over the samples): `sum_j w_j m_NL(p_j) / sum_j w_j` over the 8 samples
   /// nearest to x*, `w_j = (1 - d_j^2 / d_8^2)^2` (continuous in x). The cost of one coarse
   /// projection per evaluation, about 10 times less than `exact`; the zero set passes near
-  /// the filtered samples. Less accurate: mesh RMS to the truth 1.04-1.2 x that of `exact`
+  /// the filtered samples. Less accurate: mesh RMS to the truth 1.04-1.23 x that of `exact`
   /// on a fine relief (measured in the reconstruction manual).
   interpolated
 };
