@@ -5,7 +5,7 @@
 # invocation per case), NLPSS throughput versus N with 1 and 2 threads and peak memory, then
 # the plots (scripts/plot_bench.py).
 #   scripts/bench.sh [--quick] [--large]
-#     --quick  20k samples, 4 cases, 3 methods + NLPSS (under 15 minutes on 2 cores)
+#     --quick  20k samples, 4 cases, 5 methods + NLPSS (under 15 minutes on 2 cores)
 #     --large  adds the paper's 173k and 413k sizes to the throughput runs (about 30 minutes more)
 #     --resume continue an interrupted run in the same output directory: keeps throughput.csv
 #              if it has results, skips the accuracy cases listed in cases_done.txt
@@ -25,6 +25,9 @@ done
 BUILD=${NLPSS_BUILD_DIR:-build-bench}
 OUT=${NLPSS_BENCH_OUT:-bench-output}
 DATA=${NLPSS_DATA:-../shared/data}
+# PCL (Debian libpcl-dev, about 450 packages with VTK) is an optional baseline: not installed here.
+[ -f /usr/include/pcl-1.13/pcl/surface/mls.h ] || ls /usr/include/pcl-*/pcl/surface/mls.h >/dev/null 2>&1 ||
+  echo "bench.sh: PCL not found, the PCL MLS baseline is skipped (apt-get install libpcl-dev to add it)"
 cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$BUILD" -j "$(nproc)" --target nlpss_accuracy
 ACC="$BUILD/bin/nlpss_accuracy"
@@ -41,24 +44,25 @@ T_START=$(date +%s)
 MESHES="stanford_bunny/reconstruction/bun_zipper.ply cgal/meshes/elephant.off cgal/meshes/fandisk.off"
 if [ $QUICK = 1 ]; then
   N=20000
-  LOCAL="methods=nlpss,apss,rimls,jet scales=4,6,9 jet_k=24,48"
+  LOCAL="methods=nlpss,apss,rimls,jet,twostep,pcl scales=4,6,9 jet_k=24,48 two_scales=2,4 pcl_r=4,9"
   WITH_PAPER="$LOCAL"
   # case list: "shape sigma extra-keys"
   CASES=("dimpled_sphere 0.5" "blob 0.5" "dimpled_sphere 0.5 density=10" "mesh:$DATA/cgal/meshes/fandisk.off 0.5")
   THREADS_SIZES=("2 10000" "2 20000" "1 10000")
 else
   N=50000
-  # Equal-effort sweeps: 4 scales per local model; jet 3 k x 2 iterations, bilateral 3 k x 3.
-  LOCAL="methods=nlpss,spss,imls,apss,rimls,hpss,jet,bilateral scales=4,6,9,14"
-  WITH_PAPER="methods=nlpss,paper,spss,imls,apss,rimls,hpss,jet,bilateral scales=4,6,9,14"
+  # Equal-effort sweeps: 4 scales per local model and for the two-step baseline and PCL's MLS;
+  # jet 3 k x 2 iterations, bilateral 3 k x 3.
+  LOCAL="methods=nlpss,spss,imls,apss,rimls,hpss,jet,bilateral,twostep,pcl scales=4,6,9,14"
+  WITH_PAPER="${LOCAL/methods=nlpss,/methods=nlpss,paper,}"
+  # Every shape at the three sigmas (the paper formulation at 0.5 %), then non-uniform
+  # sampling (10:1) of the procedural shapes at 0.5 %: 29 cases of 3 to 5 minutes.
+  SHAPES="dimpled_sphere bumpy_sphere ridged_torus studded_plane blob"
+  for m in $MESHES; do SHAPES+=" mesh:$DATA/$m"; done
   CASES=()
-  for s in dimpled_sphere bumpy_sphere ridged_torus studded_plane blob; do CASES+=("$s 0.5 paper"); done
-  for m in $MESHES; do CASES+=("mesh:$DATA/$m 0.5 paper"); done
-  # Fewer non-uniform and sigma 1 / 0.25 % cases: a 50k case takes 4 to 6 minutes on the shared
-  # 2-core machine, and the whole run had to fit in about 100 minutes.
-  CASES+=("dimpled_sphere 0.5 density=10")
-  for s in dimpled_sphere ridged_torus blob; do CASES+=("$s 1"); done
-  for s in dimpled_sphere ridged_torus; do CASES+=("$s 0.25"); done
+  for s in $SHAPES; do CASES+=("$s 0.5 paper"); done
+  for sigma in 1 0.25; do for s in $SHAPES; do CASES+=("$s $sigma"); done; done
+  for s in dimpled_sphere bumpy_sphere ridged_torus studded_plane blob; do CASES+=("$s 0.5 density=10"); done
   THREADS_SIZES=("2 25000" "2 50000" "2 100000" "1 25000" "1 50000")
 fi
 if [ $LARGE = 1 ]; then THREADS_SIZES+=("2 173000" "2 413000"); fi

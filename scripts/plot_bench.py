@@ -3,8 +3,9 @@
 
 Reads OUT/accuracy.csv and OUT/throughput.csv, writes OUT/bench_*.png and OUT/tables.md
 (the tables of doc/benchmarks.md). Errors are given in % of the bbox diagonal.
-"best local" is the best, by RMS, of every non-NLPSS method of the case, each at its best
-swept setting.
+"best local" is the best, by RMS, of every local method of the case (local PSS models, CGAL's
+smoothers, PCL's MLS), each at its best swept setting; the two-step baseline (non-local point
+denoising, then APSS) is reported beside them, not among them.
 """
 import csv
 import os
@@ -17,12 +18,14 @@ import matplotlib.pyplot as plt
 
 out = sys.argv[1]
 NL = ["nlpss", "paper"]
-LOCAL = ["spss", "imls", "apss", "rimls", "hpss", "jet", "bilateral"]
+LOCAL = ["spss", "imls", "apss", "rimls", "hpss", "jet", "bilateral", "pcl"]
+TWO = ["twostep"]
 LABEL = {"nlpss": "NLPSS defaults", "paper": "NLPSS paper formulation", "spss": "SPSS", "imls": "IMLS",
-         "apss": "APSS", "rimls": "RIMLS", "hpss": "HPSS", "jet": "CGAL jet", "bilateral": "CGAL bilateral"}
+         "apss": "APSS", "rimls": "RIMLS", "hpss": "HPSS", "jet": "CGAL jet", "bilateral": "CGAL bilateral",
+         "pcl": "PCL MLS", "twostep": "two-step (NL denoising + APSS)"}
 STYLE = {"nlpss": ("k", "o", "-"), "paper": ("0.45", "s", "--"), "spss": ("C0", "^", ":"), "imls": ("C1", "v", ":"),
          "apss": ("C2", "D", "-"), "rimls": ("C3", "x", ":"), "hpss": ("C4", "+", ":"), "jet": ("C5", "<", "-."),
-         "bilateral": ("C6", ">", "-.")}
+         "bilateral": ("C6", ">", "-."), "pcl": ("C7", "*", "-."), "twostep": ("C8", "P", "--")}
 
 # ---- accuracy ----
 cases = OrderedDict()  # case -> {"diag", "input": row, method: best row}
@@ -76,7 +79,7 @@ if cases:
         fig, axes = plt.subplots(rows_, cols, figsize=(4.6 * cols, 3.6 * rows_), squeeze=False)
         for ax, (shape, v) in zip(axes.flat, multi.items()):
             v.sort(key=lambda x: x[0])
-            for m in NL + LOCAL:
+            for m in NL + LOCAL + TWO:
                 pts = [(s, pc(c[m], c["diag"])) for s, c in v if m in c]
                 if len(pts) > 1 and m != "hpss":
                     col, mk, ls = STYLE[m]
@@ -97,7 +100,7 @@ if cases:
     # RMS relative to the best local method, every case
     names = list(cases)
     fig, ax = plt.subplots(figsize=(max(7, 0.55 * len(names)), 4.2))
-    ms = [m for m in NL + ["apss", "rimls", "jet", "bilateral"] if any(m in cases[k] for k in names)]
+    ms = [m for m in NL + ["apss", "rimls", "jet", "pcl"] + TWO if any(m in cases[k] for k in names)]
     w = 0.8 / max(1, len(ms))
     for j, m in enumerate(ms):
         ys = []
@@ -141,7 +144,7 @@ if cases:
             + (f"| {pc(pp, d):.3f} | {pp['rms'] / b['rms']:.2f} |" if pp else "| | |"))
     lines.append("")
     lines.append("### Best RMS of every method (% of the bbox diagonal; best swept setting)\n")
-    ms = [m for m in NL + LOCAL if any(m in c for c in cases.values())]
+    ms = [m for m in NL + LOCAL + TWO if any(m in c for c in cases.values())]
     lines.append("| case | " + " | ".join(LABEL[m] for m in ms) + " |")
     lines.append("|---|" + "---|" * len(ms))
     for k, c in cases.items():
@@ -152,7 +155,7 @@ if cases:
                 cells.append("")
                 continue
             v = f"{pc(c[m], c['diag']):.3f}"
-            if m in LOCAL and c[m]["params"]:
+            if m in LOCAL + TWO and c[m]["params"]:
                 v += f" ({c[m]['params'].replace(';', ', ')})"
             cells.append(f"**{v}**" if c[m] is b else v)
         lines.append(row_label(k) + " | ".join(cells) + " |")

@@ -14,10 +14,16 @@
 // output normals and the normal of the true surface at the closest point; seconds is the wall
 // time of the method (construction included), not of the evaluation.
 // Keys:
-//   methods=LIST   comma separated, from nlpss,paper,spss,imls,apss,rimls,hpss,jet,bilateral
-//                  (default: all). nlpss: the defaults (or the NLPSS keys below); paper:
-//                  NLPSS::Parameters::paper() with the indexed sum.
+//   methods=LIST   comma separated, from nlpss,paper,spss,imls,apss,rimls,hpss,jet,bilateral,
+//                  twostep,pcl (default: all). nlpss: the defaults (or the NLPSS keys below);
+//                  paper: NLPSS::Parameters::paper() with the indexed sum; twostep: the paper's
+//                  Fig. 7 baseline, non-local point denoising (the nlpss run) followed by APSS
+//                  over the denoised points; pcl: pcl::MovingLeastSquares (only when built
+//                  with PCL, otherwise a comment line says it was skipped).
 //   scales=LIST    local model scales in spacings (default 2,4,6,8,12)
+//   two_scales=LIST  APSS scales of the two-step baseline (default 2,3,4,6)
+//   pcl_r=LIST pcl_order=O  PCL MLS search radii in spacings (default 4,6,9,14), polynomial
+//                  order (default 2); normals: those of the fitted polynomial
 //   jet_k=LIST jet_iter=I          CGAL::jet_smooth_point_set, k sweep, iterations 1..I
 //                                  (default 12,24,48 and 2); normals: jet (18 neighbours)
 //                                  re-estimated on the smoothed points
@@ -41,6 +47,7 @@
 #include <CGAL/bilateral_smooth_point_set.h>
 #include <CGAL/jet_smooth_point_set.h>
 #include <nlpss_test_shapes.h>
+#include "pcl_mls.h"
 
 #ifdef CGAL_LINKED_WITH_TBB
 #include <tbb/global_control.h>
@@ -163,9 +170,10 @@ int main(int argc, char** argv)
   auto list = [&](const char* k, const char* d) { return number_list(kv.count(k) ? kv[k] : d); };
   std::set<std::string> methods;
   {
-    std::stringstream in(kv.count("methods") ? kv["methods"] : "nlpss,paper,spss,imls,apss,rimls,hpss,jet,bilateral");
+    std::stringstream in(kv.count("methods") ? kv["methods"] : "nlpss,paper,spss,imls,apss,rimls,hpss,jet,bilateral,twostep,pcl");
     std::string m;
-    const std::set<std::string> known = {"nlpss", "paper", "spss", "imls", "apss", "rimls", "hpss", "jet", "bilateral"};
+    const std::set<std::string> known = {"nlpss", "paper", "spss", "imls", "apss", "rimls", "hpss", "jet", "bilateral",
+                                         "twostep", "pcl"};
     while (std::getline(in, m, ','))
       if (!m.empty()) {
         if (!known.count(m)) { std::fprintf(stderr, "unknown method %s\n", m.c_str()); return 2; }
@@ -241,7 +249,7 @@ int main(int argc, char** argv)
     return p;
   };
   std::vector<Point_list> nl_out;
-  if (methods.count("nlpss")) {
+  if (methods.count("nlpss") || methods.count("twostep")) {
     CGAL::NLPSS::Parameters prm;
     if (kv.count("paper")) prm = CGAL::NLPSS::Parameters::paper();
     prm.t0 = Length::spacings(num("t0", 15));
@@ -270,7 +278,24 @@ int main(int argc, char** argv)
   rep.line("input", {"noisy", "", evaluate(truth(), pts), 0.0});
   for (std::size_t i = 0; i < nl_rows.size(); ++i) {
     nl_rows[i].m = evaluate(truth(), nl_out[i]);
-    rep.line("best", nl_rows[i]);
+    if (methods.count(nl_rows[i].method)) rep.line("best", nl_rows[i]);
+  }
+
+  // ---- the paper's Fig. 7 baseline: non-local point denoising (NLPSS filtering, the nlpss
+  // run above), then APSS defined by the denoised points, onto which they are projected ----
+  if (methods.count("twostep")) {
+    const Point_list& denoised = nl_out.front();
+    const auto denoised_set = std::make_shared<const CGAL::PSS_sample_set_3>(denoised, np());
+    std::vector<Row> rows;
+    for (double t : list("two_scales", "2,3,4,6")) {
+      const auto t_start = Clock::now();
+      Point_list p = denoised;
+      // Scales in spacings of the noisy input, like every other method.
+      CGAL::project_onto_point_set_surface<CGAL::Parallel_tag>(
+          p, CGAL::APSS_surface_3<K>(denoised_set, Length::absolute(t * samples->average_spacing())), np());
+      rows.push_back({"twostep", "t=" + fmt("%g", t), evaluate(truth(), p), nl_rows.front().seconds + seconds_since(t_start)});
+    }
+    rep.sweep(rows);
   }
   nl_out.clear();
 
@@ -327,6 +352,30 @@ int main(int argc, char** argv)
       }
     }
     rep.sweep(rows);
+  }
+
+  // ---- PCL MovingLeastSquares: search radius sweep ----
+  if (methods.count("pcl")) {
+    if (!nlpss_bench::pcl_available()) {
+      std::printf("# pcl: nlpss_accuracy was built without PCL (Debian libpcl-dev), method skipped\n");
+    } else {
+      std::vector<std::array<double, 3>> xyz(N);
+      for (std::size_t i = 0; i < N; ++i) xyz[i] = {pts[i].first.x(), pts[i].first.y(), pts[i].first.z()};
+      const int order = int(num("pcl_order", 2));
+      std::vector<Row> rows;
+      for (double r : list("pcl_r", "4,6,9,14")) {
+        const auto t_start = Clock::now();
+        const auto out = nlpss_bench::pcl_mls_smooth(xyz, r * samples->average_spacing(), order,
+                                                     int(num("threads", 0)));
+        const double s = seconds_since(t_start);
+        Point_list p;
+        p.reserve(out.size());
+        for (const auto& q : out) p.push_back({Point(q[0], q[1], q[2]), Vector(q[3], q[4], q[5])});
+        if (p.size() != N) std::printf("# pcl r=%g: %zu of %zu points returned\n", r, p.size(), N);
+        rows.push_back({"pcl", "r=" + fmt("%g", r) + ";order=" + std::to_string(order), evaluate(truth(), p), s});
+      }
+      rep.sweep(rows);
+    }
   }
   return 0;
 }
