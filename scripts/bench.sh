@@ -5,7 +5,7 @@
 # invocation per case), NLPSS throughput versus N with 1 and 2 threads and peak memory, then
 # the plots (scripts/plot_bench.py).
 #   scripts/bench.sh [--quick] [--large]
-#     --quick  20k samples, 4 cases, 5 methods + NLPSS (under 15 minutes on 2 cores)
+#     --quick  20k samples, 4 cases, 5 methods + NLPSS (2 t0) (under 15 minutes on 2 cores)
 #     --large  adds the paper's 173k and 413k sizes to the throughput runs (about 30 minutes more)
 #     --resume continue an interrupted run in the same output directory: keeps throughput.csv
 #              if it has results, skips the accuracy cases listed in cases_done.txt
@@ -44,16 +44,17 @@ T_START=$(date +%s)
 MESHES="stanford_bunny/reconstruction/bun_zipper.ply cgal/meshes/elephant.off cgal/meshes/fandisk.off"
 if [ $QUICK = 1 ]; then
   N=20000
-  LOCAL="methods=nlpss,apss,rimls,jet,twostep,pcl scales=4,6,9 jet_k=24,48 two_scales=2,4 pcl_r=4,9"
+  LOCAL="methods=nlpss,nlbest,apss,rimls,jet,twostep,pcl scales=4,6,9 jet_k=24,48 two_scales=2,4 pcl_r=4,9 nl_t0=9,15"
   WITH_PAPER="$LOCAL"
   # case list: "shape sigma extra-keys"
   CASES=("dimpled_sphere 0.5" "blob 0.5" "dimpled_sphere 0.5 density=10" "mesh:$DATA/cgal/meshes/fandisk.off 0.5")
   THREADS_SIZES=("2 10000" "2 20000" "1 10000")
 else
   N=50000
-  # Equal-effort sweeps: 4 scales per local model and for the two-step baseline and PCL's MLS;
-  # jet 3 k x 2 iterations, bilateral 3 k x 3.
-  LOCAL="methods=nlpss,spss,imls,apss,rimls,hpss,jet,bilateral,twostep,pcl scales=4,6,9,14"
+  # Equal-effort sweeps: 4 scales per local model, for the two-step baseline, PCL's MLS and
+  # NLPSS's t0 (nlbest, the defaults' t0 = 15 s among them); jet 3 k x 2 iterations,
+  # bilateral 3 k x 3.
+  LOCAL="methods=nlpss,nlbest,spss,imls,apss,rimls,hpss,jet,bilateral,twostep,pcl scales=4,6,9,14"
   WITH_PAPER="${LOCAL/methods=nlpss,/methods=nlpss,paper,}"
   # Every shape at the three sigmas (the paper formulation at 0.5 %), then non-uniform
   # sampling (10:1) of the procedural shapes at 0.5 %: 29 cases of 3 to 5 minutes.

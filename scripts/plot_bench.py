@@ -17,13 +17,13 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 out = sys.argv[1]
-NL = ["nlpss", "paper"]
+NL = ["nlpss", "nlbest", "paper"]
 LOCAL = ["spss", "imls", "apss", "rimls", "hpss", "jet", "bilateral", "pcl"]
 TWO = ["twostep"]
-LABEL = {"nlpss": "NLPSS defaults", "paper": "NLPSS paper formulation", "spss": "SPSS", "imls": "IMLS",
+LABEL = {"nlpss": "NLPSS defaults", "nlbest": "NLPSS best t0", "paper": "NLPSS paper formulation", "spss": "SPSS", "imls": "IMLS",
          "apss": "APSS", "rimls": "RIMLS", "hpss": "HPSS", "jet": "CGAL jet", "bilateral": "CGAL bilateral",
          "pcl": "PCL MLS", "twostep": "two-step (NL denoising + APSS)"}
-STYLE = {"nlpss": ("k", "o", "-"), "paper": ("0.45", "s", "--"), "spss": ("C0", "^", ":"), "imls": ("C1", "v", ":"),
+STYLE = {"nlpss": ("k", "o", "-"), "nlbest": ("0.25", "o", ":"), "paper": ("0.45", "s", "--"), "spss": ("C0", "^", ":"), "imls": ("C1", "v", ":"),
          "apss": ("C2", "D", "-"), "rimls": ("C3", "x", ":"), "hpss": ("C4", "+", ":"), "jet": ("C5", "<", "-."),
          "bilateral": ("C6", ">", "-."), "pcl": ("C7", "*", "-."), "twostep": ("C8", "P", "--")}
 
@@ -125,15 +125,24 @@ if cases:
     # tables
     lines.append(f"### NLPSS against the best local method ({N} samples; errors in % of the bbox diagonal)\n")
     lines.append("| case | noisy RMS | best local method | its RMS / p95 / normal | NLPSS defaults RMS / p95 / normal | ratio | "
-                 "NLPSS paper RMS | ratio |")
-    lines.append("|---|---|---|---|---|---|---|---|")
+                 "NLPSS best t0: RMS | ratio | NLPSS paper RMS | ratio | two-step RMS | ratio |")
+    lines.append("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for k, c in cases.items():
         shape, n, sigma, sampling = parse(k)
         b = best_local(c)
         d = c["diag"]
         nl = c.get("nlpss")
-        pp = c.get("paper")
         win = nl and b and nl["rms"] < b["rms"]
+
+        def ratio_cells(r, with_params=False):
+            if not r:
+                return "| | "
+            w = r["rms"] < b["rms"]
+            v = f"{'**' if w else ''}{pc(r, d):.3f}{'**' if w else ''}"
+            if with_params:
+                v += f" ({r['params']})"
+            return f"| {v} | {r['rms'] / b['rms']:.2f} "
+
         lines.append(
             f"| {shape} {sigma:g} %{'' if sampling == 'uniform' else ' (' + sampling.replace('density=', 'density ') + ':1)'} "
             f"| {pc(c['input'], d):.3f} "
@@ -141,7 +150,7 @@ if cases:
             f"| {pc(b, d):.3f} / {pc(b, d, 'p95'):.3f} / {b['normal_deg']:.1f} deg "
             + (f"| {'**' if win else ''}{pc(nl, d):.3f}{'**' if win else ''} / {pc(nl, d, 'p95'):.3f} / {nl['normal_deg']:.1f} deg "
                f"| {nl['rms'] / b['rms']:.2f} " if nl else "| | ")
-            + (f"| {pc(pp, d):.3f} | {pp['rms'] / b['rms']:.2f} |" if pp else "| | |"))
+            + ratio_cells(c.get("nlbest"), True) + ratio_cells(c.get("paper")) + ratio_cells(c.get("twostep"), True) + "|")
     lines.append("")
     lines.append("### Best RMS of every method (% of the bbox diagonal; best swept setting)\n")
     ms = [m for m in NL + LOCAL + TWO if any(m in c for c in cases.values())]
@@ -155,7 +164,7 @@ if cases:
                 cells.append("")
                 continue
             v = f"{pc(c[m], c['diag']):.3f}"
-            if m in LOCAL + TWO and c[m]["params"]:
+            if m in LOCAL + TWO + ["nlbest"] and c[m]["params"]:
                 v += f" ({c[m]['params'].replace(';', ', ')})"
             cells.append(f"**{v}**" if c[m] is b else v)
         lines.append(row_label(k) + " | ".join(cells) + " |")

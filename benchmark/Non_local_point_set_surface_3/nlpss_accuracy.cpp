@@ -15,11 +15,12 @@
 // time of the method (construction included), not of the evaluation.
 // Keys:
 //   methods=LIST   comma separated, from nlpss,paper,spss,imls,apss,rimls,hpss,jet,bilateral,
-//                  twostep,pcl (default: all). nlpss: the defaults (or the NLPSS keys below);
+//                  twostep,pcl,nlbest (default: all). nlpss: the defaults (or the NLPSS keys below);
 //                  paper: NLPSS::Parameters::paper() with the indexed sum; twostep: the paper's
 //                  Fig. 7 baseline, non-local point denoising (the nlpss run) followed by APSS
 //                  over the denoised points; pcl: pcl::MovingLeastSquares (only when built
-//                  with PCL, otherwise a comment line says it was skipped).
+//                  with PCL, otherwise a comment line says it was skipped); nlbest: NLPSS at
+//                  the best of a t0 sweep (nl_t0=LIST, default 9,12,15,22 spacings).
 //   scales=LIST    local model scales in spacings (default 2,4,6,8,12)
 //   two_scales=LIST  APSS scales of the two-step baseline (default 2,3,4,6)
 //   pcl_r=LIST pcl_order=O  PCL MLS search radii in spacings (default 4,6,9,14), polynomial
@@ -170,10 +171,10 @@ int main(int argc, char** argv)
   auto list = [&](const char* k, const char* d) { return number_list(kv.count(k) ? kv[k] : d); };
   std::set<std::string> methods;
   {
-    std::stringstream in(kv.count("methods") ? kv["methods"] : "nlpss,paper,spss,imls,apss,rimls,hpss,jet,bilateral,twostep,pcl");
+    std::stringstream in(kv.count("methods") ? kv["methods"] : "nlpss,paper,spss,imls,apss,rimls,hpss,jet,bilateral,twostep,pcl,nlbest");
     std::string m;
     const std::set<std::string> known = {"nlpss", "paper", "spss", "imls", "apss", "rimls", "hpss", "jet", "bilateral",
-                                         "twostep", "pcl"};
+                                         "twostep", "pcl", "nlbest"};
     while (std::getline(in, m, ','))
       if (!m.empty()) {
         if (!known.count(m)) { std::fprintf(stderr, "unknown method %s\n", m.c_str()); return 2; }
@@ -249,7 +250,7 @@ int main(int argc, char** argv)
     return p;
   };
   std::vector<Point_list> nl_out;
-  if (methods.count("nlpss") || methods.count("twostep")) {
+  auto nlpss_parameters = [&]() {
     CGAL::NLPSS::Parameters prm;
     if (kv.count("paper")) prm = CGAL::NLPSS::Parameters::paper();
     prm.t0 = Length::spacings(num("t0", 15));
@@ -268,8 +269,10 @@ int main(int argc, char** argv)
     if (kv.count("dim")) prm.index_dimension = int(num("dim", 8));
     if (kv.count("loo")) prm.leave_one_out = num("loo", 1) != 0;
     if (kv.count("excl")) prm.exclusion_radius = Length::spacings(num("excl", 0));
-    nl_out.push_back(run_nlpss("nlpss", prm));
-  }
+    return prm;
+  };
+  const bool need_nlpss = methods.count("nlpss") || methods.count("twostep") || methods.count("nlbest");
+  if (need_nlpss) nl_out.push_back(run_nlpss("nlpss", nlpss_parameters()));
   if (methods.count("paper")) {
     CGAL::NLPSS::Parameters prm = CGAL::NLPSS::Parameters::paper();
     prm.exact_sum = false;
@@ -298,6 +301,27 @@ int main(int argc, char** argv)
     rep.sweep(rows);
   }
   nl_out.clear();
+
+  // ---- NLPSS at its best coarse scale: t0 sweep, the other parameters as for nlpss (the
+  // nlpss run above is the sweep's point at its t0) ----
+  if (methods.count("nlbest")) {
+    std::vector<Row> rows;
+    const double t0_default = nlpss_parameters().t0.value;
+    for (double t0 : list("nl_t0", "9,12,15,22")) {
+      Row r = nl_rows.front();
+      if (t0 != t0_default) {
+        auto prm = nlpss_parameters();
+        prm.t0 = Length::spacings(t0);
+        const Point_list p = run_nlpss("nlbest", prm);
+        r = nl_rows.back();
+        r.m = evaluate(truth(), p);
+      }
+      r.method = "nlbest";
+      r.params = "t0=" + fmt("%g", t0);
+      rows.push_back(r);
+    }
+    rep.sweep(rows);
+  }
 
   // ---- local point set surfaces, scale sweep ----
   const std::vector<double> scales = list("scales", "2,4,6,8,12");

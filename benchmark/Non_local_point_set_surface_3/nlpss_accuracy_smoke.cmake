@@ -1,10 +1,11 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # Smoke test of nlpss_accuracy: runs one tiny case with the cheap methods, the two-step
-# baseline (which runs NLPSS) and PCL's MLS (a comment line when built without PCL), and fails
-# on a non-zero exit (crash included) or on output that scripts/bench.sh could not parse.
+# baseline and the NLPSS t0 sweep (both run NLPSS) and PCL's MLS (a comment line when built
+# without PCL); fails on a non-zero exit (crash included) or on output that scripts/bench.sh
+# could not parse.
 #   cmake -DPROGRAM=path/to/nlpss_accuracy -P nlpss_accuracy_smoke.cmake
-execute_process(COMMAND ${PROGRAM} sphere 1500 0.5 methods=apss,jet,twostep,pcl scales=3,6 jet_k=12 jet_iter=1
-                        two_scales=3 pcl_r=6
+execute_process(COMMAND ${PROGRAM} sphere 1500 0.5 methods=apss,jet,twostep,pcl,nlbest scales=3,6 jet_k=12 jet_iter=1
+                        two_scales=3 pcl_r=6 nl_t0=9,15
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "nlpss_accuracy exited with ${rc}\n${out}\n${err}")
@@ -19,6 +20,7 @@ set(has_best_apss FALSE)
 set(has_best_jet FALSE)
 set(has_best_twostep FALSE)
 set(has_best_pcl FALSE)
+set(has_best_nlbest FALSE)
 foreach(l IN LISTS lines)
   if(l STREQUAL "" OR l MATCHES "^#")
     continue()
@@ -39,21 +41,24 @@ foreach(l IN LISTS lines)
   if(l MATCHES ",twostep,best,")
     set(has_best_twostep TRUE)
   endif()
+  if(l MATCHES ",nlbest,best,")
+    set(has_best_nlbest TRUE)
+  endif()
   if(l MATCHES ",pcl,best,")
     set(has_best_pcl TRUE)
   endif()
   math(EXPR rows "${rows} + 1")
 endforeach()
 # input + 2 APSS sweep lines + best + 1 jet sweep line + best + 1 two-step line + best
-# (+ 1 PCL line + best, unless the program says it was built without PCL)
-set(expected 8)
+# + 2 NLPSS t0 lines + best (+ 1 PCL line + best, unless built without PCL)
+set(expected 11)
 if(out MATCHES "# pcl: nlpss_accuracy was built without PCL")
   set(has_best_pcl TRUE)
 else()
-  set(expected 10)
+  set(expected 13)
 endif()
 if(NOT has_header OR NOT has_best_apss OR NOT has_best_jet OR NOT has_best_twostep OR NOT has_best_pcl
-   OR NOT rows EQUAL expected)
+   OR NOT has_best_nlbest OR NOT rows EQUAL expected)
   message(FATAL_ERROR "unexpected output (${rows} result lines):\n${out}")
 endif()
 message(STATUS "nlpss_accuracy smoke: ${rows} well-formed result lines")
