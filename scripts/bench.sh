@@ -46,7 +46,9 @@ if [ $QUICK = 1 ]; then
   N=20000
   LOCAL="methods=nlpss,nlbest,apss,rimls,jet,twostep,pcl scales=4,6,9 jet_k=24,48 two_scales=2,4 pcl_r=4,9 nl_t0=9,15"
   WITH_PAPER="$LOCAL"
-  # case list: "shape sigma extra-keys"
+  WITH_NLBEST="$LOCAL"
+  # case list: "shape sigma [paper|nlbest] extra-keys" (paper: with the paper formulation
+  # and the NLPSS t0 sweep; nlbest: with the sweep)
   CASES=("dimpled_sphere 0.5" "blob 0.5" "dimpled_sphere 0.5 density=10" "mesh:$DATA/cgal/meshes/fandisk.off 0.5")
   THREADS_SIZES=("2 10000" "2 20000" "1 10000")
 else
@@ -54,16 +56,19 @@ else
   # Equal-effort sweeps: 4 scales per local model, for the two-step baseline, PCL's MLS and
   # NLPSS's t0 (nlbest, the defaults' t0 = 15 s among them); jet 3 k x 2 iterations,
   # bilateral 3 k x 3.
-  LOCAL="methods=nlpss,nlbest,spss,imls,apss,rimls,hpss,jet,bilateral,twostep,pcl scales=4,6,9,14"
-  WITH_PAPER="${LOCAL/methods=nlpss,/methods=nlpss,paper,}"
-  # Every shape at the three sigmas (the paper formulation at 0.5 %), then non-uniform
-  # sampling (10:1) of the procedural shapes at 0.5 %: 29 cases of 3 to 5 minutes.
+  LOCAL="methods=nlpss,spss,imls,apss,rimls,hpss,jet,bilateral,twostep,pcl scales=4,6,9,14"
+  WITH_NLBEST="${LOCAL/methods=nlpss,/methods=nlpss,nlbest,}"
+  WITH_PAPER="${LOCAL/methods=nlpss,/methods=nlpss,nlbest,paper,}"
+  # Every shape at the three sigmas, then non-uniform sampling (10:1) of the procedural shapes
+  # at 0.5 %: 29 cases. The paper formulation (0.5 % uniform) and the NLPSS t0 sweep (0.5 %)
+  # only where they are marked: the sweep's three extra NLPSS runs double a case's time
+  # (about 4 minutes instead of 2 on the idle 2-core machine).
   SHAPES="dimpled_sphere bumpy_sphere ridged_torus studded_plane blob"
   for m in $MESHES; do SHAPES+=" mesh:$DATA/$m"; done
   CASES=()
   for s in $SHAPES; do CASES+=("$s 0.5 paper"); done
   for sigma in 1 0.25; do for s in $SHAPES; do CASES+=("$s $sigma"); done; done
-  for s in dimpled_sphere bumpy_sphere ridged_torus studded_plane blob; do CASES+=("$s 0.5 density=10"); done
+  for s in dimpled_sphere bumpy_sphere ridged_torus studded_plane blob; do CASES+=("$s 0.5 nlbest density=10"); done
   THREADS_SIZES=("2 25000" "2 50000" "2 100000" "1 25000" "1 50000")
 fi
 if [ $LARGE = 1 ]; then THREADS_SIZES+=("2 173000" "2 413000"); fi
@@ -98,7 +103,10 @@ for c in "${CASES[@]}"; do
   if grep -qxF "$c" "$OUT/cases_done.txt"; then echo "== done already: $c"; continue; fi
   read -r shape sigma extra <<<"$c"
   keys="$LOCAL"
-  if [ "${extra:-}" = paper ]; then keys="$WITH_PAPER"; extra=""; fi
+  case "${extra:-}" in
+    paper*) keys="$WITH_PAPER"; extra="${extra#paper}" ;;
+    nlbest*) keys="$WITH_NLBEST"; extra="${extra#nlbest}" ;;
+  esac
   echo "== accuracy $shape sigma=$sigma% ${extra:-} ($(date -u +%H:%M:%S))"
   rc=0
   "$ACC" "$shape" "$N" "$sigma" $keys ${extra:-} >"$OUT/case.tmp" 2>>"$OUT/accuracy.log" || rc=$?
