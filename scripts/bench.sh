@@ -7,8 +7,8 @@
 #   scripts/bench.sh [--quick] [--large]
 #     --quick  20k samples, 4 cases, 5 methods + NLPSS (2 t0) (under 15 minutes on 2 cores)
 #     --large  adds the paper's 173k and 413k sizes to the throughput runs (about 30 minutes more)
-#     --resume continue an interrupted run in the same output directory: keeps throughput.csv
-#              if it has results, skips the accuracy cases listed in cases_done.txt
+#     --resume continue an interrupted run in the same output directory: skips the throughput
+#              rows already in throughput.csv and the accuracy cases listed in cases_done.txt
 # Environment: NLPSS_BUILD_DIR (default build-bench), NLPSS_BENCH_OUT (default bench-output),
 # NLPSS_DATA (default ../shared/data).
 set -euo pipefail
@@ -50,7 +50,7 @@ if [ $QUICK = 1 ]; then
   # case list: "shape sigma [paper|nlbest] extra-keys" (paper: with the paper formulation
   # and the NLPSS t0 sweep; nlbest: with the sweep)
   CASES=("dimpled_sphere 0.5" "blob 0.5" "dimpled_sphere 0.5 density=10" "mesh:$DATA/cgal/meshes/fandisk.off 0.5")
-  THREADS_SIZES=("2 10000" "2 20000" "1 10000")
+  THREADS_SIZES=("2 10000" "2 20000" "1 10000" "2 10000 exact")
 else
   N=50000
   # Equal-effort sweeps: 4 scales per local model, for the two-step baseline, PCL's MLS and
@@ -69,22 +69,29 @@ else
   for s in $SHAPES; do CASES+=("$s 0.5 paper"); done
   for sigma in 1 0.25; do for s in $SHAPES; do CASES+=("$s $sigma"); done; done
   for s in dimpled_sphere bumpy_sphere ridged_torus studded_plane blob; do CASES+=("$s 0.5 nlbest density=10"); done
-  THREADS_SIZES=("2 25000" "2 50000" "2 100000" "1 25000" "1 50000")
+  # "threads N [exact]": exact = the exact sum over all samples (O(N^2)), the others indexed.
+  THREADS_SIZES=("2 25000" "2 50000" "2 100000" "1 25000" "1 50000" "2 25000 exact" "2 50000 exact")
 fi
 if [ $LARGE = 1 ]; then THREADS_SIZES+=("2 173000" "2 413000"); fi
 
-# ---- throughput (before accuracy, whose last cases are the least important): whole-set NLPSS filtering, local APSS at t1 = 3 s and t0 = 15 s ----
+# ---- throughput (before accuracy, whose last cases are the least important): whole-set NLPSS
+# filtering (indexed and exact sums), local APSS at t1 = 3 s and t0 = 15 s ----
 TP_CSV="$OUT/throughput.csv"
-if [ $RESUME = 1 ] && [ "$(wc -l <"$TP_CSV" 2>/dev/null || echo 0)" -gt 1 ]; then THREADS_SIZES=(); else
-echo "method,threads,N,build_s,sum_s,total_s,projections_per_s,peak_kib" >"$TP_CSV"; fi
+# On --resume, sizes already in throughput.csv are skipped (so --resume --large adds the large ones).
+if [ $RESUME = 0 ] || [ ! -s "$TP_CSV" ]; then
+  echo "method,threads,N,build_s,sum_s,total_s,projections_per_s,peak_kib" >"$TP_CSV"; fi
 for ts in "${THREADS_SIZES[@]+"${THREADS_SIZES[@]}"}"; do
-  read -r th n <<<"$ts"
-  echo "== throughput N=$n threads=$th ($(date -u +%H:%M:%S))"
-  /usr/bin/time -f "%M" -o "$OUT/time.tmp" "$ACC" dimpled_sphere "$n" 0.5 methods=nlpss eval=0 threads="$th" >"$OUT/tp.tmp"
+  read -r th n variant <<<"$ts"
+  method=nlpss; keys=""
+  if [ "${variant:-}" = exact ]; then method=nlpss_exact; keys="exact=1"; fi
+  if grep -q "^$method,$th,$n," "$TP_CSV"; then echo "== throughput $method N=$n threads=$th: done already"; continue; fi
+  echo "== throughput $method N=$n threads=$th ($(date -u +%H:%M:%S))"
+  /usr/bin/time -f "%M" -o "$OUT/time.tmp" "$ACC" dimpled_sphere "$n" 0.5 methods=nlpss $keys eval=0 threads="$th" >"$OUT/tp.tmp"
   peak=$(tail -1 "$OUT/time.tmp")
   # params column: build=B;sum=S, seconds column: total
-  awk -F, -v th="$th" -v n="$n" -v peak="$peak" '$2=="nlpss" && $3=="best" {
-      split($4, a, /[=;]/); printf "nlpss,%s,%s,%s,%s,%s,%.1f,%s\n", th, n, a[2], a[4], $8, n / $8, peak }' "$OUT/tp.tmp" | tee -a "$TP_CSV"
+  awk -F, -v m="$method" -v th="$th" -v n="$n" -v peak="$peak" '$2=="nlpss" && $3=="best" {
+      split($4, a, /[=;]/); printf "%s,%s,%s,%s,%s,%s,%.1f,%s\n", m, th, n, a[2], a[4], $8, n / $8, peak }' "$OUT/tp.tmp" | tee -a "$TP_CSV"
+  [ $method = nlpss ] || continue
   /usr/bin/time -f "%M" -o "$OUT/time.tmp" "$ACC" dimpled_sphere "$n" 0.5 methods=apss scales=3,15 eval=0 threads="$th" >"$OUT/tp.tmp"
   peak=$(tail -1 "$OUT/time.tmp")
   awk -F, -v th="$th" -v n="$n" -v peak="$peak" '$2=="apss" && $3=="sweep" {

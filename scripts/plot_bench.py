@@ -194,9 +194,10 @@ if tp:
         series.setdefault((r["method"], r["threads"]), []).append((int(r["N"]), float(r["projections_per_s"])))
     for (m, th), v in series.items():
         v.sort()
-        lab = ("NLPSS filtering" if m == "nlpss" else f"local APSS, t = {m[6:]} s") + f", {th} thread{'s' if th != '1' else ''}"
-        ax.loglog(*zip(*v), marker="o" if m == "nlpss" else ".", ls="-" if th == "2" else "--",
-                  color="k" if m == "nlpss" else ("C2" if m == "apss_t3" else "C0"), label=lab)
+        name = {"nlpss": "NLPSS filtering", "nlpss_exact": "NLPSS filtering, exact sum"}.get(m, f"local APSS, t = {m[6:]} s")
+        lab = name + f", {th} thread{'s' if th != '1' else ''}"
+        ax.loglog(*zip(*v), marker="o" if m.startswith("nlpss") else ".", ls="-" if th == "2" else "--",
+                  color={"nlpss": "k", "nlpss_exact": "C3", "apss_t3": "C2"}.get(m, "C0"), label=lab)
     ax.loglog([25000, 173000, 413000], [6383, 689, 143], "rs-", label="paper Table I (hardware unknown)")
     ax.set_xlabel("samples N")
     ax.set_ylabel("projections per second")
@@ -208,7 +209,9 @@ if tp:
     lines.append("| method | threads | N | build (s) | sum (s) | total (s) | projections/s | peak memory (MiB) |")
     lines.append("|---|---|---|---|---|---|---|---|")
     for r in tp:
-        lines.append(f"| {r['method'].replace('apss_t', 'local APSS t = ') + (' s' if r['method'] != 'nlpss' else '')} "
+        meth = {"nlpss": "NLPSS (indexed sum)", "nlpss_exact": "NLPSS (exact sum)"}.get(
+            r["method"], r["method"].replace("apss_t", "local APSS t = ") + " s")
+        lines.append(f"| {meth} "
                      f"| {r['threads']} | {r['N']} | {r['build_s']} | {r['sum_s']} | {r['total_s']} "
                      f"| {float(r['projections_per_s']):.0f} | {int(r['peak_kib']) / 1024:.0f} |")
     lines.append("")
