@@ -4,22 +4,24 @@
 # of the local models / CGAL smoothers at their best swept parameters (nlpss_accuracy, one
 # invocation per case), NLPSS throughput versus N with 1 and 2 threads and peak memory, then
 # the plots (scripts/plot_bench.py).
-#   scripts/bench.sh [--quick] [--large]
+#   scripts/bench.sh [--quick] [--large] [--resume] [--no-render]
 #     --quick  20k samples, 4 cases, 5 methods + NLPSS (2 t0) (under 15 minutes on 2 cores)
 #     --large  adds the paper's 173k and 413k sizes to the throughput runs (about 30 minutes more)
 #     --resume continue an interrupted run in the same output directory: skips the throughput
 #              rows already in throughput.csv and the accuracy cases listed in cases_done.txt
+#     --no-render  no renderings at the end (scripts/render_cases.sh builds the driver, meshes 15 sets)
 # Environment: NLPSS_BUILD_DIR (default build-bench), NLPSS_BENCH_OUT (default bench-output),
 # NLPSS_DATA (default ../shared/data).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-QUICK=0; LARGE=0; RESUME=0
+QUICK=0; LARGE=0; RESUME=0; RENDER=1
 for a in "$@"; do
   case "$a" in
     --quick) QUICK=1 ;;
     --large) LARGE=1 ;;
     --resume) RESUME=1 ;;
-    *) echo "usage: $0 [--quick] [--large] [--resume]" >&2; exit 2 ;;
+    --no-render) RENDER=0 ;;
+    *) echo "usage: $0 [--quick] [--large] [--resume] [--no-render]" >&2; exit 2 ;;
   esac
 done
 BUILD=${NLPSS_BUILD_DIR:-build-bench}
@@ -130,6 +132,6 @@ rm -f "$OUT/case.tmp"
 echo "wall $(( $(date +%s) - T_START )) s, finished $(date -u '+%H:%M UTC')" >>"$OUT/run_info.txt"
 /usr/bin/python3 scripts/plot_bench.py "$OUT"
 # One rendering per shape (doc/fig/bench_renderings.png).
-NLPSS_BUILD_DIR="$BUILD" NLPSS_BENCH_OUT="$OUT" scripts/render_cases.sh $([ $QUICK = 1 ] && echo 10000 || echo 20000)
+[ $RENDER = 0 ] || NLPSS_BUILD_DIR="$BUILD" NLPSS_BENCH_OUT="$OUT" scripts/render_cases.sh $([ $QUICK = 1 ] && echo 10000 || echo 20000)
 cat "$OUT/run_info.txt"
 echo "== wrote $OUT/"
