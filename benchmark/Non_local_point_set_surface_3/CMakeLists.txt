@@ -29,6 +29,23 @@ if(NLPSS_BENCHMARK_WITH_PCL AND NLPSS_PCL_INCLUDE_DIR AND NLPSS_PCL_surface AND 
 else()
   message(STATUS "PCL MLS baseline not built (Debian libpcl-dev missing, or NLPSS_BENCHMARK_WITH_PCL=OFF)")
 endif()
+if(BUILD_TESTING)
+  add_test(NAME nlpss_accuracy_smoke COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:nlpss_accuracy>
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/nlpss_accuracy_smoke.cmake)
+  set_tests_properties(nlpss_accuracy_smoke PROPERTIES LABELS "core" TIMEOUT 60)
+endif()
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(bench_local_models bench_local_models.cpp)
+  target_include_directories(bench_local_models PRIVATE ${NLPSS_TEST_INCLUDE})
+  target_link_libraries(bench_local_models PRIVATE CGAL::Non_local_point_set_surface_3 benchmark::benchmark)
+  if(BUILD_TESTING)
+    add_test(NAME benchmark_smoke COMMAND bench_local_models --benchmark_filter=Smoke)
+    set_tests_properties(benchmark_smoke PROPERTIES LABELS "core")
+  endif()
+else()
+  message(STATUS "Google Benchmark not found: bench_local_models skipped")
+endif()
 
 # Reconstruction benchmark (issue 4): evaluations per second and meshing time versus N.
 add_executable(bench_reconstruction bench_reconstruction.cpp)
