@@ -62,15 +62,15 @@ else
   WITH_NLBEST="${LOCAL/methods=nlpss,/methods=nlpss,nlbest,}"
   WITH_PAPER="${LOCAL/methods=nlpss,/methods=nlpss,nlbest,paper,}"
   # Every shape at the three sigmas, then non-uniform sampling (10:1) of the procedural shapes
-  # at 0.5 %: 29 cases. The paper formulation (0.5 % uniform) and the NLPSS t0 sweep (0.5 %)
-  # only where they are marked: the sweep's three extra NLPSS runs double a case's time
-  # (about 4 minutes instead of 2 on the idle 2-core machine).
+  # at 0.5 %: 29 cases. The paper formulation and the NLPSS t0 sweep only where they are
+  # marked (0.5 % uniform): the sweep's three extra NLPSS runs double a case's time (about 4.5
+  # minutes instead of 2.3 on the idle 2-core machine).
   SHAPES="dimpled_sphere bumpy_sphere ridged_torus studded_plane blob"
   for m in $MESHES; do SHAPES+=" mesh:$DATA/$m"; done
   CASES=()
   for s in $SHAPES; do CASES+=("$s 0.5 paper"); done
   for sigma in 1 0.25; do for s in $SHAPES; do CASES+=("$s $sigma"); done; done
-  for s in dimpled_sphere bumpy_sphere ridged_torus studded_plane blob; do CASES+=("$s 0.5 nlbest density=10"); done
+  for s in dimpled_sphere bumpy_sphere ridged_torus studded_plane blob; do CASES+=("$s 0.5 density=10"); done
   # "threads N [exact]": exact = the exact sum over all samples (O(N^2)), the others indexed.
   THREADS_SIZES=("2 25000" "2 50000" "2 100000" "1 25000" "1 50000" "2 25000 exact" "2 50000 exact")
 fi
