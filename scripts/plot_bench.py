@@ -197,7 +197,7 @@ if tp:
         name = {"nlpss": "NLPSS filtering", "nlpss_exact": "NLPSS filtering, exact sum"}.get(m, f"local APSS, t = {m[6:]} s")
         lab = name + f", {th} thread{'s' if th != '1' else ''}"
         ax.loglog(*zip(*v), marker="o" if m.startswith("nlpss") else ".", ls="-" if th == "2" else "--",
-                  color={"nlpss": "k", "nlpss_exact": "C3", "apss_t3": "C2"}.get(m, "C0"), label=lab)
+                  color={"nlpss": "k", "nlpss_exact": "C1", "apss_t3": "C2"}.get(m, "C0"), label=lab)
     ax.loglog([25000, 173000, 413000], [6383, 689, 143], "rs-", label="paper Table I (hardware unknown)")
     ax.set_xlabel("samples N")
     ax.set_ylabel("projections per second")

@@ -2,6 +2,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "pcl_mls.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <thread>
 
