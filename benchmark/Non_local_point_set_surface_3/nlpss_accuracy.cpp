@@ -55,6 +55,7 @@
 #endif
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -154,12 +155,16 @@ std::string fmt(const char* f, double x)
 
 } // namespace
 
-int main(int argc, char** argv)
+static int run(int argc, char** argv)
 {
   if (argc < 4) { std::fprintf(stderr, "usage: %s SHAPE|mesh:PATH N SIGMA_PERCENT [key=value ...]\n", argv[0]); return 2; }
   const std::string shape = argv[1];
   const std::size_t N = std::stoul(argv[2]);
   const double sigma_pc = std::stod(argv[3]);
+  if (N == 0 || !std::isfinite(sigma_pc) || sigma_pc < 0) {
+    std::fprintf(stderr, "N must be positive and SIGMA_PERCENT finite and >= 0\n");
+    return 2;
+  }
   std::map<std::string, std::string> kv;
   for (int i = 4; i < argc; ++i) {
     std::string a = argv[i];
@@ -402,4 +407,16 @@ int main(int argc, char** argv)
     }
   }
   return 0;
+}
+
+// Malformed numbers (std::stod) and invalid parameters (Invalid_parameter) end with a message
+// and exit code 2, not an uncaught exception.
+int main(int argc, char** argv)
+{
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "nlpss_accuracy: %s\n", e.what());
+    return 2;
+  }
 }
