@@ -104,7 +104,7 @@ rm -f "$OUT/time.tmp" "$OUT/tp.tmp"
 # ---- accuracy ----
 ACC_CSV="$OUT/accuracy.csv"
 if [ $RESUME = 0 ]; then
-  echo "case,method,role,params,rms,p95,normal_deg,seconds,bbox_diagonal" >"$ACC_CSV"
+  echo "case,method,role,params,rms,p95,normal_deg,seconds,rms_edges,bbox_diagonal" >"$ACC_CSV"
   : >"$OUT/accuracy.log"; : >"$OUT/cases_done.txt"
 fi
 touch "$OUT/cases_done.txt"

@@ -7,12 +7,14 @@
 // SHAPE: a shape of nlpss_test_shapes.h, or mesh:PATH (a triangle mesh read by CGAL, the true
 // surface; missing file: message on stderr and exit code 3).
 // Output: lines starting with '#' are comments; every other line is CSV with the columns
-//   case,method,role,params,rms,p95,normal_deg,seconds
+//   case,method,role,params,rms,p95,normal_deg,seconds,rms_edges
 // role: input (the noisy samples), sweep (one setting of a sweep), best (the best sweep
 // setting by RMS, or the single run of a method without sweep). Distances are absolute (the
 // case name gives the bbox diagonal); normal_deg is the mean unoriented angle between the
 // output normals and the normal of the true surface at the closest point; seconds is the wall
-// time of the method (construction included), not of the evaluation.
+// time of the method (construction included), not of the evaluation; rms_edges (facade only,
+// empty otherwise) is the RMS over the input samples within 0.2 window widths of a window's
+// outline in the wall's plane (the sharp edges and the recess walls).
 // Keys:
 //   methods=LIST   comma separated, from nlpss,paper,spss,imls,apss,rimls,hpss,jet,bilateral,
 //                  twostep,pcl,nlbest (default: all). nlpss: the defaults (or the NLPSS keys below);
@@ -36,7 +38,7 @@
 //   seed=S exact_normals=1
 //   NLPSS keys (method nlpss): paper=1 (start from paper()) t0 t1 l n hf h alpha
 //                  est=disp|centre orient=grad|st two=H2FACTOR exact=0|1 K tail dim loo=0|1
-//                  excl=L diag=1
+//                  excl=L diag=1 tf=T (fallback scale in spacings; default automatic)
 #include <CGAL/APSS_surface_3.h>
 #include <CGAL/HPSS_surface_3.h>
 #include <CGAL/IMLS_surface_3.h>
@@ -73,6 +75,14 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
+std::string fmt(const char* f, double x)
+{
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, x);
+  return buf;
+}
+
+
 std::vector<double> number_list(const std::string& s)
 {
   std::vector<double> v;
@@ -82,23 +92,11 @@ std::vector<double> number_list(const std::string& s)
   return v;
 }
 
-// A triangle mesh file as the true surface (polygons fan-triangulated).
-bool load_mesh(const std::string& path, Mesh& m)
-{
-  std::vector<Point> points;
-  std::vector<std::vector<std::size_t>> polygons;
-  if (!std::ifstream(path) || !CGAL::IO::read_polygon_soup(path, points, polygons) || polygons.empty()) return false;
-  const auto slash = path.find_last_of('/');
-  m.name = path.substr(slash == std::string::npos ? 0 : slash + 1);
-  m.name = m.name.substr(0, m.name.find_last_of('.'));
-  m.vertices = points;
-  for (const auto& f : polygons)
-    for (std::size_t k = 2; k < f.size(); ++k)
-      m.faces.push_back({std::uint32_t(f[0]), std::uint32_t(f[k - 1]), std::uint32_t(f[k])});
-  return true;
-}
+struct Metrics { double rms = 0, p95 = 0, normal_deg = 0, rms_edges = -1; };
 
-struct Metrics { double rms = 0, p95 = 0, normal_deg = 0; };
+// The facade's edge zone: the input samples within 0.2 window widths (in the wall's plane) of
+// a window's outline, recess walls included (empty mask for the other shapes).
+std::vector<char> edge_zone;
 
 // Distances and normal angles of the output points to the true surface (parallel queries).
 Metrics evaluate(const Ground_truth* gt, const Point_list& pts)
@@ -113,9 +111,15 @@ Metrics evaluate(const Ground_truth* gt, const Point_list& pts)
     const double c = l > 0 ? std::abs(pts[i].second * dn.second) / l : 0.0;
     a[i] = std::acos((std::min)(1.0, c)) * 180 / M_PI;
   });
-  double s = 0, sa = 0;
-  for (std::size_t i = 0; i < d.size(); ++i) { s += d[i] * d[i]; sa += a[i]; }
+  double s = 0, sa = 0, se = 0;
+  std::size_t ne = 0;
+  const bool zone = edge_zone.size() == d.size();
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    s += d[i] * d[i]; sa += a[i];
+    if (zone && edge_zone[i]) { se += d[i] * d[i]; ++ne; }
+  }
   r.rms = std::sqrt(s / d.size());
+  if (ne) r.rms_edges = std::sqrt(se / ne);
   r.normal_deg = sa / d.size();
   std::sort(d.begin(), d.end());
   r.p95 = d[std::size_t(0.95 * (d.size() - 1))];
@@ -129,8 +133,8 @@ struct Report
   std::string case_name;
   void line(const std::string& role, const Row& r) const
   {
-    std::printf("%s,%s,%s,%s,%.6g,%.6g,%.4g,%.4g\n", case_name.c_str(), r.method.c_str(), role.c_str(), r.params.c_str(),
-                r.m.rms, r.m.p95, r.m.normal_deg, r.seconds);
+    std::printf("%s,%s,%s,%s,%.6g,%.6g,%.4g,%.4g,%s\n", case_name.c_str(), r.method.c_str(), role.c_str(), r.params.c_str(),
+                r.m.rms, r.m.p95, r.m.normal_deg, r.seconds, r.m.rms_edges < 0 ? "" : fmt("%.6g", r.m.rms_edges).c_str());
     std::fflush(stdout);
   }
   // Prints the sweep lines, then the best by RMS.
@@ -145,13 +149,6 @@ struct Report
     line("best", rows[b]);
   }
 };
-
-std::string fmt(const char* f, double x)
-{
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, x);
-  return buf;
-}
 
 } // namespace
 
@@ -218,7 +215,11 @@ static int run(int argc, char** argv)
   };
   std::printf("# %s: bbox diagonal %.6g, spacing %.6g, %s\n", rep.case_name.c_str(), diag, samples->average_spacing(),
               num("eval", 1) == 0 ? "no evaluation" : "distances absolute");
-  std::printf("case,method,role,params,rms,p95,normal_deg,seconds\n");
+  if (mesh.name == "facade") {
+    edge_zone.resize(N);
+    for (std::size_t i = 0; i < N; ++i) edge_zone[i] = facade_edge_distance(pts[i].first) <= 0.2;
+  }
+  std::printf("case,method,role,params,rms,p95,normal_deg,seconds,rms_edges\n");
 
   // ---- NLPSS: whole-set filtering (project_sample of every sample) ----
   std::vector<Row> nl_rows;
@@ -235,6 +236,17 @@ static int run(int argc, char** argv)
     const double sum = seconds_since(t_built), total = seconds_since(t_start);
     std::printf("# %s: h %.4g, sample noise %.4g, patch noise %.4g, build %.2fs, sum %.2fs, %.1f projections/s\n", name,
                 nl.h(), nl.estimated_sample_noise(), nl.estimated_patch_noise(), build, sum, N / total);
+    {
+      const auto& sel = nl.fallback_scale_selection();
+      std::string sc;
+      for (const auto& x : sel.scores) sc += " " + fmt("%.3g", x.scale / samples->average_spacing()) + ":" + fmt("%.4g", x.cv_rms);
+      std::vector<double> lam(N);
+      for (std::size_t i = 0; i < N; ++i) lam[i] = nl.confidence(i);
+      std::sort(lam.begin(), lam.end());
+      std::printf("# %s: fallback t_f %.3g s (cv rms %.4g; scores%s); lambda 5/25/50/75/95 %% %.3g %.3g %.3g %.3g %.3g\n", name,
+                  sel.scale / samples->average_spacing(), sel.prediction_rms, sc.c_str(), lam[N / 20], lam[N / 4], lam[N / 2],
+                  lam[3 * N / 4], lam[19 * N / 20]);
+    }
     if (kv.count("diag") && std::string(name) == "nlpss") {
       // Effective number of samples (sum w)^2 / sum w^2 and the share of weight beyond t0.
       double keff = 0, far = 0;
@@ -265,6 +277,7 @@ static int run(int argc, char** argv)
     prm.h_factor = num("hf", 1);
     if (kv.count("h")) prm.h = num("h", 0);
     prm.alpha = num("alpha", prm.alpha);
+    if (kv.count("tf")) prm.fallback_scale = Length::spacings(num("tf", 3));
     if (kv.count("est")) prm.estimator = kv["est"] == "disp" ? CGAL::NLPSS::Estimator::displacement : CGAL::NLPSS::Estimator::patch_centre;
     if (kv.count("orient")) prm.orientation = kv["orient"] == "grad" ? CGAL::NLPSS::Orientation::gradient : CGAL::NLPSS::Orientation::structure_tensor;
     if (kv.count("two")) { prm.two_stage = true; prm.second_stage_h_factor = num("two", 0.5); }

@@ -150,6 +150,19 @@ int run(const Options& o, Point_set& ps, bool had_normals)
               << "alpha:              " << fmt(prm.alpha) << "\n"
               << "noise estimate:     " << fmt(op.estimated_sample_noise()) << " (" << fmt(op.estimated_sample_noise() / s)
               << " s, " << fmt(100 * op.estimated_sample_noise() / samples->bbox_diagonal()) << "% of the diagonal)\n";
+    const CGAL::NLPSS::Scale_selection& sel = op.fallback_scale_selection();
+    std::cout << "fallback scale t_f:  " << fmt(sel.scale) << " (" << fmt(sel.scale / s) << " s, "
+              << (sel.automatic ? "cross-validated" : "given") << "; the local " << o.op
+              << " where no similar patch is found)\n"
+              << "  cross-validation on " << sel.queries << " samples, RMS residual to the surface fitted without them:\n";
+    for (const auto& c : sel.scores)
+      std::cout << "    t = " << std::setw(6) << fmt(c.scale / s) << " s: " << fmt(c.cv_rms) << " (" << fmt(c.cv_rms / s)
+                << " s)" << (c.scale == sel.scale ? "  <- chosen" : "") << "\n";
+    if (sel.automatic && std::none_of(sel.scores.begin(), sel.scores.end(), [&](const auto& c) { return c.scale == sel.scale; }))
+      std::cout << "    (the chosen scale is the minimum of a parabola through the three lowest scores)\n";
+    double lam = 0;
+    for (std::size_t i = 0; i < N; ++i) lam += op.confidence(i);
+    std::cout << "non-local share:    " << fmt(lam / double(N)) << " (mean lambda over the samples; 0 is the local model)\n";
     std::cout.flush();
     return EXIT_OK;
   }
@@ -218,22 +231,18 @@ int run(const Options& o, Point_set& ps, bool had_normals)
   }
 
   // Per-sample scalars are taken before the samples move (they describe the input).
-  std::vector<double> score, m, mnl;
-  const bool want_scores = o.command == "outliers" || o.scalars;
-  if (want_scores) {
-    Progress progress("non-local displacements");
+  std::vector<double> score, m, mnl, lambda;
+  if (o.command == "outliers" || o.scalars) {
     m.resize(N);
     mnl.resize(N);
+    lambda.resize(N);
     score.resize(N);
-    if (!CGAL::NLPSS::internal::parallel_for<CT>(
-            N,
-            [&](std::size_t i) {
-              m[i] = op->displacement(i);
-              mnl[i] = op->non_local_displacement(i);
-              score[i] = std::abs(m[i] - mnl[i]);  // eq. (13), as nlpss_outlier_scores()
-            },
-            progress.callback()))
-      throw Interrupted();
+    for (std::size_t i = 0; i < N; ++i) {
+      m[i] = op->displacement(i);
+      mnl[i] = op->non_local_displacement(i);
+      lambda[i] = op->confidence(i);
+      score[i] = std::abs(op->value_at_sample(i));  // eq. (13), as nlpss_outlier_scores()
+    }
   }
   std::vector<double> similarity;
   if (o.similarity_to) similarity = op->weights_of_sample(std::size_t(*o.similarity_to));
@@ -241,12 +250,22 @@ int run(const Options& o, Point_set& ps, bool had_normals)
   if (o.command == "smooth" || o.command == "enhance") {
     std::vector<Point_with_normal> v = copy_points(ps);
     Progress progress(o.command == "smooth" ? "smoothing" : "enhancing");
-    const bool done = o.command == "smooth"
-                          ? CGAL::nlpss_smooth_point_set<CT>(v, *op, pwn_np().callback(progress.callback()))
-                          : CGAL::nlpss_enhance_point_set<CT>(v, *op, *o.beta, pwn_np().callback(progress.callback()));
+    const CGAL::NLPSS::Point_set_processing_result done =
+        o.command == "smooth" ? CGAL::nlpss_smooth_point_set<CT>(v, *op, pwn_np().callback(progress.callback()))
+                              : CGAL::nlpss_enhance_point_set<CT>(v, *op, *o.beta, pwn_np().callback(progress.callback()));
     if (!done) throw Interrupted();
     progress.finish();
     set_points(ps, v);
+    if (done.held_back() > 0) {
+      const double bound = (o.command == "smooth" ? 1.0 : std::max(1.0, std::abs(*o.beta))) * done.t0;
+      std::string why;
+      if (done.held_back_far) why += std::to_string(done.held_back_far) + " would have moved farther than " + fmt(bound) + " (" +
+                                     (o.command == "smooth" ? "t0" : "max(1, |beta|) t0") + ")";
+      if (done.held_back_not_finite)
+        why += std::string(why.empty() ? "" : ", ") + std::to_string(done.held_back_not_finite) + " had no finite result";
+      say("held back " + std::to_string(done.held_back()) + " of " + std::to_string(N) + " samples at their input position: " + why +
+          " (isolated outliers or stray layers; 'nlpss outliers --remove' first)");
+    }
   }
   std::vector<char> removed;
   if (o.command == "outliers") {
@@ -256,6 +275,7 @@ int run(const Options& o, Point_set& ps, bool had_normals)
   if (o.scalars) {
     add_scalar(ps, "m", m);
     add_scalar(ps, "m_nl", mnl);
+    add_scalar(ps, "confidence", lambda);
     if (o.command != "outliers" || o.remove) add_scalar(ps, "outlier_score", score);
   }
   if (!similarity.empty()) add_scalar(ps, "similarity", similarity);
@@ -308,7 +328,7 @@ int main(int argc, char** argv)
     if (o.threads > 0)
       threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(o.threads));
 #endif
-    if (o.local && (o.t1 || o.patch_size || o.patch_resolution || o.h || o.alpha || o.similarity_to))
+    if (o.local && (o.t1 || o.patch_size || o.patch_resolution || o.h || o.alpha || o.fallback_scale || o.similarity_to))
       say("--local: t1 and the non-local options are ignored");
 
     Point_set ps;

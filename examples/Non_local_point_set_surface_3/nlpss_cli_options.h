@@ -42,7 +42,7 @@ struct Options
   // Model and scales.
   std::string op = "apss";
   bool local = false;
-  std::optional<CGAL::NLPSS::Length> t0, t1, patch_size, h;
+  std::optional<CGAL::NLPSS::Length> t0, t1, patch_size, h, fallback_scale;
   std::optional<int> patch_resolution;
   std::optional<double> alpha;
   bool exact = false;
@@ -103,14 +103,17 @@ inline const char* common_options_help()
 "  --patch-size L       patch side l (default t0/3)\n"
 "  --patch-resolution N patches of (2N+1)^2 samples (default 2, in [1, 16])\n"
 "  --h L                similarity h of eq. (9) (default: from the estimated noise)\n"
-"  --alpha A            weight of the spatial fallback kernel (default 0.01)\n"
+"  --alpha A            weight of the fallback, the local model where no similar patch is\n"
+"                       found (default 1; 0: the non-local mean alone)\n"
+"  --fallback-scale L   scale of the fallback (default: cross-validated, see 'nlpss info')\n"
 "  --exact              exact non-local sum over all samples (default: the indexed sum)\n"
 "  --threads N          number of threads (default: all cores)\n"
 "  --seed S             seed of every random choice (mesher seeds, sampling; default 0)\n"
 "  --force              overwrite an existing OUT\n"
 "  --quiet              no progress and no messages (errors are still printed)\n"
 "  --ascii              ASCII PLY output (default binary)\n"
-"  --scalars            add per-sample properties: m (displacement), m_nl, outlier_score\n"
+"  --scalars            add per-sample properties: m (displacement), m_nl, confidence (the\n"
+"                       non-local share lambda), outlier_score\n"
 "  --similarity-to I    add the property similarity: non-local weight of every sample for sample I\n"
 "  --render PNG         render the output to PNG with f3d (headless under xvfb-run)\n"
 "  -h, --help           this help\n"
@@ -205,6 +208,7 @@ inline Options parse(int argc, char** argv)
     else if (a == "--t0") o.t0 = parse_length(a, next());
     else if (a == "--t1") o.t1 = parse_length(a, next());
     else if (a == "--patch-size") o.patch_size = parse_length(a, next());
+    else if (a == "--fallback-scale") o.fallback_scale = parse_length(a, next());
     else if (a == "--h") o.h = parse_length(a, next());
     else if (a == "--patch-resolution") {
       const long long n = parse_integer(a, next());
@@ -295,6 +299,7 @@ inline CGAL::NLPSS::Parameters make_parameters(const Options& o)
   if (o.patch_size) p.patch_size = *o.patch_size;
   if (o.patch_resolution) p.patch_resolution = *o.patch_resolution;
   if (o.alpha) p.alpha = *o.alpha;
+  if (o.fallback_scale) p.fallback_scale = *o.fallback_scale;
   p.exact_sum = o.exact;
   if (o.command == "reconstruct")
     p.evaluation = o.evaluation == "exact" ? CGAL::NLPSS::Evaluation::exact : CGAL::NLPSS::Evaluation::interpolated;

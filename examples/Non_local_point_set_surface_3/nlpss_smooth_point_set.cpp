@@ -35,10 +35,12 @@ int main(int argc, char** argv)
   CGAL::NLPSS::Parameters prm;                    // t0 = 15 s, t1 = 3 s, 5x5 patches, automatic h
   prm.t0 = CGAL::NLPSS::Length::spacings(15);     // s = CGAL::compute_average_spacing(points, 6)
   try {
-    const bool done = CGAL::nlpss_smooth_point_set<CGAL::Parallel_if_available_tag>(
+    const CGAL::NLPSS::Point_set_processing_result done = CGAL::nlpss_smooth_point_set<CGAL::Parallel_if_available_tag>(
         points, prm, np.callback([](double f) { std::cerr << "\r" << int(100 * f) << " %"; return true; }));
     std::cerr << "\n";
     if (!done) return 1;
+    // Samples whose result would move them farther than t0 (outliers) stay where they were.
+    if (done.held_back() > 0) std::cerr << done.held_back() << " samples held back at their input position\n";
   } catch (const std::exception& e) {  // Invalid_point_set, Invalid_parameter
     std::cerr << e.what() << "\n";
     return 1;

@@ -43,12 +43,11 @@ public:
 private:
   Algebraic_sphere fit(const Vector3& q, const Neighborhood& nb, unsigned& flags) const
   {
-    const PSS_sample_set_3& S = this->samples();
     double W = 0, Spn = 0, Spp = 0; Vector3 Sp = Vector3::Zero(), Sn = Vector3::Zero();
     for (std::size_t i = 0; i < nb.y.size(); ++i) {
       const double w = NLPSS::internal::pss_weight(nb.d2[i]);
       const Vector3& y = nb.y[i];
-      const Vector3& ni = S.normal(nb.index[i]);
+      const Vector3& ni = nb.n[i];
       W += w; Sp += w * y; Sn += w * ni; Spn += w * y.dot(ni); Spp += w * nb.d2[i];
     }
     if (!(W > 0)) return this->fallback_plane(q, nb, flags);

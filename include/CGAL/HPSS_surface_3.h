@@ -42,10 +42,9 @@ public:
 private:
   Algebraic_sphere fit(const Vector3& q, const Neighborhood& nb, unsigned& flags) const
   {
-    const PSS_sample_set_3& S = this->samples();
     double W = 0; Vector3 c = Vector3::Zero(), n = Vector3::Zero();
     for (std::size_t i = 0; i < nb.y.size(); ++i) {
-      const Vector3& ni = S.normal(nb.index[i]);
+      const Vector3& ni = nb.n[i];
       if (nb.d2[i] < 1e-24)  // q is on a sample: its tangent plane is the primitive
         return Algebraic_sphere::plane(q, nb.radius, nb.y[i], ni);
       const double phi = NLPSS::internal::pss_weight(nb.d2[i]) / (nb.d2[i] * nb.d2[i]);

@@ -40,11 +40,10 @@ public:
 private:
   Algebraic_sphere fit(const Vector3& q, const Neighborhood& nb, unsigned& flags) const
   {
-    const PSS_sample_set_3& S = this->samples();
     double W = 0, Spn = 0; Vector3 n = Vector3::Zero();
     for (std::size_t i = 0; i < nb.y.size(); ++i) {
       const double w = NLPSS::internal::pss_weight(nb.d2[i]);
-      const Vector3& ni = S.normal(nb.index[i]);
+      const Vector3& ni = nb.n[i];
       W += w; Spn += w * nb.y[i].dot(ni); n += w * ni;
     }
     if (!(W > 0) || n.norm() < 1e-6 * W) return this->fallback_plane(q, nb, flags);

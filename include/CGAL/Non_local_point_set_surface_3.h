@@ -4,6 +4,7 @@
 #define CGAL_NON_LOCAL_POINT_SET_SURFACE_3_H
 
 #include <CGAL/APSS_surface_3.h>
+#include <CGAL/NLPSS/Scale_selection.h>
 #include <CGAL/NLPSS/parameters.h>
 #include <CGAL/NLPSS/internal/parallel_for.h>
 #include <CGAL/NLPSS/internal/Descriptor_index.h>
@@ -26,14 +27,30 @@ public:
 };
 
 /// \ingroup PkgNLPSSRef
+/// The sums of the non-local mean (eq. 5): sum w, sum w m, sum w^2.
+struct Weighted_sum
+{
+  double weight = 0, weighted = 0, weight2 = 0;
+  void add(double w, double m) { weight += w; weighted += w * m; weight2 += w * w; }
+  /// The weighted mean (0 without weight).
+  double mean() const { return weight > 0 ? weighted / weight : 0.0; }
+  /// The effective number of samples (sum w)^2 / sum w^2.
+  double effective_count() const { return weight2 > 0 ? weight * weight / weight2 : 0.0; }
+};
+
+/// \ingroup PkgNLPSSRef
 /// The value, normal and non-local terms of f_NL at a point.
 struct NLPSS_evaluation
 {
-  double value = 0;            ///< f_NL(x), eq. (11)
-  Vector3 normal = Vector3::UnitZ();  ///< n^t0 at Pi^t0(x)
+  double value = 0;            ///< f_NL(x): eq. (11) blended with the fallback (see `confidence`)
+  Vector3 normal = Vector3::UnitZ();  ///< the normal of the result (n^t0 blended with the fallback's)
   Vector3 base_point = Vector3::Zero(); ///< Pi^t0(x)
+  Vector3 base_normal = Vector3::UnitZ(); ///< n^t0 at Pi^t0(x)
   double coarse_value = 0;     ///< f^t0(x) = <x - Pi^t0(x), n^t0>
-  double displacement = 0;     ///< m_NL(x), eq. (5)
+  double displacement = 0;     ///< m_NL(x), eq. (5): the non-local mean alone
+  /// lambda = W / (W + alpha M): the share of the non-local term, W the sum of the similarity
+  /// weights, M the kernel mass of the fallback (the local model at the fallback scale).
+  double confidence = 1;
   unsigned flags = 0;
 };
 
@@ -51,9 +68,18 @@ height patches sampled on S_t0's tangent plane from the fine surface S_t1:
 - eq. (6): M_x(i, j) = f^t1(x_ij), x_ij on the tangent plane of S_t0 at Pi^t0(x);
 - eq. (7): rotation of the grid about n^t0 (see `NLPSS::Orientation`);
 - eq. (8): d(y, z) = ||M_y - M_z|| / (2n + 1);
-- eq. (9): w_NL = exp(-d^2 / h^2) / Z, blended with alpha times a spatial kernel;
+- eq. (9): w_NL = exp(-d^2 / h^2) / Z;
 - eq. (11): f_NL(x) = f^t0(x) - sum_i w(x, p_i) m_i;
 - eq. (10): Pi_NL(x) = Pi^t0(x) + m_NL(x) n^t0.
+
+Where the non-local weights are weak the result boils down to the local model (paper,
+abstract (ii) and section III.C): with W the sum of the similarity weights and M the mass of
+the local kernel at the fallback scale t_f at Pi^t0(x), lambda = W / (W + alpha M) and
+f(x) = lambda f_NL(x) + (1 - lambda) f^t_f(x), Pi(x) = lambda Pi_NL(x) + (1 - lambda) Pi^t_f(x).
+alpha M counts the fallback's samples as perfectly similar patches (the paper's
+alpha Z_t w_t); t_f is chosen by cross-validation (`NLPSS::Scale_selection`), so that a clean
+input keeps the detail that the local model at a small scale keeps, and a noisy one gets the
+local model at its best scale where nothing is similar.
 
 The descriptor and the spatial kernel are taken at x* = Pi^t0(x), so Pi_NL(x) is a
 single step and idempotent (moving along n^t0 does not change x*). The sum over the samples is
@@ -117,6 +143,10 @@ public:
   int patch_resolution() const { return m->n; }
   /// The similarity h in use (given, or `h_factor * sqrt(2) * estimated_patch_noise()`).
   double h() const { return m->h; }
+  /// The local model the result boils down to where no similar patch is found.
+  const LocalModel& fallback_surface() const { return m->fallback; }
+  /// How its scale was chosen (the cross-validation scores), or scored if it was given.
+  const NLPSS::Scale_selection& fallback_scale_selection() const { return m->fallback_selection; }
   /// Robust estimate of the noise of one patch value: 1.4826 median |f^t1(p_i)| (MAD of the
   /// samples' residuals to S_t1) times the kernel's variance reduction sqrt(sum w^2)/sum w.
   double estimated_patch_noise() const { return m->sigma_patch; }
@@ -136,29 +166,39 @@ public:
   }
 
   // ---- the surface ----------------------------------------------------------------
-  /// f_NL(x) (eq. 11) and its terms.
+  /// f_NL(x) (eq. 11, blended with the fallback) and its terms.
   NLPSS::NLPSS_evaluation evaluate_non_local(const Vector3& x) const
   {
     NLPSS::NLPSS_evaluation e;
     const NLPSS::PSS_projection c = m->coarse.project(x);
     e.flags = c.flags;
     e.base_point = c.point;
-    e.normal = c.normal;
+    e.base_normal = e.normal = c.normal;
     e.coarse_value = (x - c.point).dot(c.normal);
-    if (!m->mnl.empty()) {  // Evaluation::interpolated
-      e.displacement = m->interpolated_mean(c.point);
+    if (m->interpolated) {
+      // The height of the result above S_t0, interpolated from the samples' results.
+      e.displacement = m->interpolated_height(c.point);
       e.value = e.coarse_value - e.displacement;
       return e;
     }
     thread_local std::vector<float> d;
+    std::size_t sample = std::size_t(-1);
     {
       // At a sample, its patch is the leave-one-out one, as in project_sample().
       const NLPSS::Neighbor nn = m->samples->nearest(x);
-      typename LocalModel::Leave_out guard(m->prm.leave_one_out && nn.second == 0 ? std::size_t(nn.first) : std::size_t(-1));
+      if (nn.second == 0) sample = nn.first;
+      typename LocalModel::Leave_out guard(m->prm.leave_one_out ? sample : std::size_t(-1));
       m->compute_descriptor(c.point, c.normal, d);
     }
-    e.displacement = m->non_local_mean(d.data(), c.point, std::size_t(-1));
+    const auto sum = m->non_local_sum(d.data(), c.point, sample);
+    e.displacement = sum.mean();
+    e.confidence = m->confidence(sum.weight, c.point);
     e.value = e.coarse_value - e.displacement;  // eq. (11)
+    if (e.confidence < 1) {
+      const NLPSS::PSS_evaluation f = m->fallback.evaluate(x);
+      e.value = e.confidence * e.value + (1 - e.confidence) * f.value;
+      e.normal = m->blend_normals(e.confidence, c.normal, f.normal);
+    }
     return e;
   }
 
@@ -173,37 +213,45 @@ public:
     return r;
   }
 
-  /// Pi_NL(x) = Pi^t0(x) + m_NL(x) n^t0 (eq. 10).
+  /// Pi_NL(x) = Pi^t0(x) + m_NL(x) n^t0 (eq. 10), blended with the fallback's projection.
   NLPSS::PSS_projection project(const Vector3& x) const
   {
     const NLPSS::NLPSS_evaluation e = evaluate_non_local(x);
     NLPSS::PSS_projection r;
-    r.point = e.base_point + e.displacement * e.normal;
+    r.point = e.base_point + e.displacement * e.base_normal;
     r.normal = e.normal;
     r.flags = e.flags;
     r.iterations = 1;
+    if (e.confidence < 1) {
+      const NLPSS::PSS_projection f = m->fallback.project(x);
+      r.point = e.confidence * r.point + (1 - e.confidence) * f.point;
+      r.flags |= f.flags;
+    }
     return r;
   }
 
-  /// Pi_NL(p_i) with the precomputed descriptor of sample i (equal to `project(point(i))` with
-  /// `Evaluation::exact`; with `Evaluation::interpolated` the same value, precomputed).
+  /// The result at sample i, computed by the construction (equal to `project(point(i))` with
+  /// `Evaluation::exact`).
   NLPSS::PSS_projection project_sample(std::size_t i) const
   {
     NLPSS::PSS_projection r;
-    const double mnl = non_local_displacement(i);
-    r.point = m->base[i] + mnl * m->base_n[i];
-    r.normal = m->base_n[i];
+    r.point = m->result[i];
+    r.normal = m->result_n[i];
     r.flags = m->base_flags[i];
     r.iterations = 1;
     return r;
   }
-  /// m_NL(p_i).
-  double non_local_displacement(std::size_t i) const
-  { return m->mnl.empty() ? m->non_local_mean_of_sample(i) : m->mnl[i]; }
-  /// f_NL(p_i) = m(p_i) - m_NL(p_i): the outlier score of eq. (13) is its absolute value.
-  double value_at_sample(std::size_t i) const { return m->disp[i] - non_local_displacement(i); }
+  /// m_NL(p_i), the non-local mean alone (eq. 5).
+  double non_local_displacement(std::size_t i) const { return m->mnl[i]; }
+  /// The share lambda of the non-local term in the result at sample i (1 - lambda is the
+  /// fallback's).
+  double confidence(std::size_t i) const { return m->lambda[i]; }
+  /// f(p_i): the signed distance from p_i to the result, lambda (m(p_i) - m_NL(p_i)) +
+  /// (1 - lambda) f^t_f(p_i); the outlier score of eq. (13) is its absolute value.
+  double value_at_sample(std::size_t i) const
+  { return m->lambda[i] * (m->disp[i] - m->mnl[i]) + (1 - m->lambda[i]) * m->fb_value[i]; }
 
-  /// The normalised weights w~(p_i, p_j) of all samples j for sample i (paper Fig. 4).
+  /// The normalised similarity weights w_NL(p_i, p_j) of all samples j for sample i (paper Fig. 4).
   std::vector<double> weights_of_sample(std::size_t i) const
   {
     std::vector<double> w;
@@ -227,12 +275,13 @@ private:
   {
     std::shared_ptr<const PSS_sample_set_3> samples;
     NLPSS::Parameters prm;
-    LocalModel coarse, fine;
+    LocalModel coarse, fine, fallback;
+    NLPSS::Scale_selection fallback_selection;
     int n = 2, P = 25;
     std::size_t N = 0;
     double l = 0, step = 0, h = 0, inv_h2 = 0, sigma_patch = 0, sigma_sample = 0;
-    double alpha = 0, alpha_radius = 0, exclusion = 0, inv_h2_second = 0;
-    bool two_stage = false;
+    double alpha = 0, exclusion = 0, inv_h2_second = 0;
+    bool two_stage = false, interpolated = false;
     std::vector<float> desc2;    // stage-one denoised descriptors (two-stage estimator)
     // Indexed sum: row-major copies of the descriptors and their candidate indices.
     bool indexed = false;
@@ -243,7 +292,11 @@ private:
     std::vector<unsigned> base_flags;
     std::vector<double> disp;    // m(p_i), eq. (4)
     std::vector<double> value;   // the averaged value: m(p_i) or -M_i(0,0)
-    std::vector<double> mnl;     // m_NL(p_i) of every sample (Evaluation::interpolated only)
+    std::vector<double> mnl;     // m_NL(p_i), the non-local mean (eq. 5)
+    std::vector<double> lambda;  // its share in the result
+    std::vector<double> fb_value;  // <p_i - Pi^t_f(p_i), n^t_f>
+    std::vector<Vector3> result, result_n;  // the result at the samples and its normal
+    std::vector<double> height;  // <result_i - Pi^t0(p_i), n^t0> (Evaluation::interpolated)
     std::vector<float> desc;     // P x N, structure of arrays (vectorised distance loop)
     std::vector<float> desc_norm;
 
@@ -258,7 +311,7 @@ private:
 
     State(std::shared_ptr<const PSS_sample_set_3> s, const NLPSS::Parameters& p)
       : samples(std::move(s)), prm(p),
-        coarse(checked(samples, p), p.t0), fine(samples, p.t1)
+        coarse(checked(samples, p), p.t0), fine(samples, p.t1), fallback(fine)
     {
       const double sp = samples->average_spacing();
       n = p.patch_resolution;
@@ -267,7 +320,7 @@ private:
       l = p.patch_size ? p.patch_size->resolve(sp) : coarse.scale() / 3;
       step = l / (2 * n);
       alpha = p.alpha;
-      alpha_radius = p.alpha_scale ? p.alpha_scale->resolve(sp) : coarse.scale();
+      interpolated = p.evaluation == NLPSS::Evaluation::interpolated;
       exclusion = p.exclusion_radius ? p.exclusion_radius->resolve(sp) : fine.scale() + l / std::sqrt(2.0);
     }
 
@@ -351,10 +404,10 @@ private:
       compute_descriptor(c, nn, d.data(), 1);
     }
 
-    void build(const Callback& user_cb)
+    void build(const Callback& cb)
     {
-      const bool interpolated = prm.evaluation == NLPSS::Evaluation::interpolated;
-      const Callback cb = interpolated ? NLPSS::internal::sub_callback(user_cb, 0, 0.6) : user_cb;
+      // Progress: the stages' shares of the construction time, measured at 50k samples.
+      const double f_base = prm.two_stage ? 0.45 : 0.6, f_scale = f_base + 0.05, f_two = prm.two_stage ? 0.75 : f_scale;
       base.resize(N); base_n.resize(N); base_flags.resize(N); disp.resize(N); value.resize(N);
       desc.assign(std::size_t(P) * N, 0.f);
       const PSS_sample_set_3& S = *samples;
@@ -374,8 +427,10 @@ private:
             const int centre = P / 2;
             value[i] = prm.estimator == NLPSS::Estimator::displacement ? disp[i] : -double(desc[std::size_t(centre) * N + i]);
           },
-          NLPSS::internal::sub_callback(cb, 0, prm.two_stage ? 0.5 : 0.9));
+          NLPSS::internal::sub_callback(cb, 0, f_base));
       if (!ok) throw NLPSS::Operation_cancelled();
+      select_fallback();
+      if (cb && !cb(f_scale)) throw NLPSS::Operation_cancelled();
       estimate_noise();
       h = prm.h ? *prm.h : prm.h_factor * std::sqrt(2.0) * sigma_patch;
       if (!(h > 0)) h = 1e-6 * S.average_spacing();  // noise-free input: only identical patches match
@@ -397,27 +452,86 @@ private:
               denoised_descriptor(q.data(), base[i], out.data());
               for (int k = 0; k < P; ++k) desc2[std::size_t(k) * N + i] = out[k];
             },
-            NLPSS::internal::sub_callback(cb, 0.9, 1.0));
+            NLPSS::internal::sub_callback(cb, f_scale, f_two));
         if (!ok2) throw NLPSS::Operation_cancelled();
         if (indexed) make_index(desc2, rows2, index2);
       }
+      // The result at every sample: the non-local mean (eq. 5, 10) blended with the fallback.
+      mnl.resize(N); lambda.resize(N); fb_value.resize(N); result.resize(N); result_n.resize(N);
+      const bool ok3 = NLPSS::internal::parallel_for<ConcurrencyTag>(
+          N,
+          [&](std::size_t i) {
+            thread_local std::vector<float> q;
+            q.resize(P);
+            sample_descriptor(desc, i, q.data());
+            const NLPSS::Weighted_sum sum = non_local_sum(q.data(), base[i], i);
+            mnl[i] = sum.mean();
+            lambda[i] = confidence(sum.weight, base[i]);
+            result[i] = base[i] + mnl[i] * base_n[i];  // eq. (10)
+            result_n[i] = base_n[i];
+            fb_value[i] = 0;
+            if (lambda[i] < 1) {
+              const NLPSS::PSS_projection f = fallback.project(S.point(i));
+              fb_value[i] = (S.point(i) - f.point).dot(f.normal);
+              result[i] = lambda[i] * result[i] + (1 - lambda[i]) * f.point;
+              result_n[i] = blend_normals(lambda[i], base_n[i], f.normal);
+            }
+          },
+          NLPSS::internal::sub_callback(cb, f_two, 1.0));
+      if (!ok3) throw NLPSS::Operation_cancelled();
       if (interpolated) {
-        std::vector<double> values(N);
-        const bool ok3 = NLPSS::internal::parallel_for<ConcurrencyTag>(
-            N, [&](std::size_t i) { values[i] = non_local_mean_of_sample(i); },
-            NLPSS::internal::sub_callback(user_cb, 0.6, 1.0));
-        if (!ok3) throw NLPSS::Operation_cancelled();
-        mnl = std::move(values);  // non-empty from here on: evaluations interpolate
+        height.resize(N);
+        for (std::size_t i = 0; i < N; ++i) height[i] = (result[i] - base[i]).dot(base_n[i]);
       }
-      if (user_cb && !user_cb(1.0)) throw NLPSS::Operation_cancelled();
+      if (cb && !cb(1.0)) throw NLPSS::Operation_cancelled();
     }
 
-    // Evaluation::interpolated: m_NL at a point c of S_t0 from the 8 nearest samples'
-    // m_NL(p_j), weights (1 - d^2 / d_8^2)^2 (zero for the 8th: continuous in c). A weighted
-    // mean, not a least-squares plane: the plane (12 neighbours) was measured worse (mesh RMS
-    // 1.26 x the exact evaluation's on dimples, against 1.19 x for the mean), the error is the
-    // variance of the samples' m_NL rather than the flattening of the relief.
-    double interpolated_mean(const Vector3& c) const
+    // The fallback's scale: given, or chosen by cross-validation among 2 to 22.6 average
+    // spacings (ratio sqrt 2) on about 4000 samples, their footprints on S_t0.
+    void select_fallback()
+    {
+      const PSS_sample_set_3& S = *samples;
+      std::vector<double> candidates;
+      if (prm.fallback_scale) {
+        candidates.push_back(prm.fallback_scale->resolve(S.average_spacing()));
+      } else {
+        for (double t = 2; t < 23; t *= std::sqrt(2.0)) candidates.push_back(t * S.average_spacing());
+      }
+      const std::vector<std::size_t> queries = NLPSS::internal::query_samples(N, 4000);
+      NLPSS::internal::Independent_normals normals;
+      normals.build<ConcurrencyTag>(S, 18);
+      std::vector<Vector3> qb, qn;
+      for (std::size_t i : queries) { qb.push_back(base[i]); qn.push_back(base_n[i]); }
+      fallback_selection = NLPSS::internal::select_scale<ConcurrencyTag>(fine, candidates, queries, qb, qn, normals);
+      fallback = fine.at_scale(NLPSS::Length::absolute(fallback_selection.scale));
+    }
+
+    // lambda = W / (W + alpha M), M the fallback kernel's mass at c (paper section III.C).
+    double confidence(double W, const Vector3& c) const
+    {
+      if (!(alpha > 0)) return 1.0;
+      if (!(W > 0)) return 0.0;
+      thread_local std::vector<NLPSS::Neighbor> nb;
+      const double r = fallback.scale(), r2 = r * r;
+      samples->radius_search(c, r, nb);
+      double M = 0;
+      for (const auto& q : nb) M += NLPSS::internal::pss_weight(q.second / r2);
+      return W / (W + alpha * M);
+    }
+
+    static Vector3 blend_normals(double lambda, const Vector3& a, const Vector3& b)
+    {
+      const Vector3 v = lambda * a + (1 - lambda) * b;
+      const double len = v.norm();
+      return len > 1e-12 ? Vector3(v / len) : a;
+    }
+
+    // Evaluation::interpolated: the height of the result above a point c of S_t0 from the 8
+    // nearest samples' heights, weights (1 - d^2 / d_8^2)^2 (zero for the 8th: continuous in
+    // c). A weighted mean, not a least-squares plane: the plane (12 neighbours) was measured
+    // worse (mesh RMS 1.26 x the exact evaluation's on dimples, against 1.19 x for the mean),
+    // the error is the variance of the samples' m_NL rather than the flattening of the relief.
+    double interpolated_height(const Vector3& c) const
     {
       thread_local std::vector<NLPSS::Neighbor> nb;
       samples->k_nearest(c, 8, nb);
@@ -426,9 +540,9 @@ private:
       for (const auto& q : nb) {
         const double a = dk2 > 0 ? 1 - q.second / dk2 : 0;
         sw += a * a;
-        sv += a * a * mnl[q.first];
+        sv += a * a * height[q.first];
       }
-      return sw > 0 ? sv / sw : mnl[nb.front().first];  // all 8 equidistant: the nearest
+      return sw > 0 ? sv / sw : height[nb.front().first];  // all 8 equidistant: the nearest
     }
 
     void estimate_noise()
@@ -455,11 +569,9 @@ private:
     }
 
     // Unnormalised weights of eq. (9) of the contiguous descriptor q against the descriptor
-    // array D (P x N), blended with alpha times the spatial kernel. Patch distances use the
-    // minimum over the 180-degree rotation when the orientation is the structure tensor's
-    // (whose sign is ambiguous).
-    void weights(const float* q, const Vector3& c, const std::vector<float>& D, double ih2, bool with_alpha,
-                 std::vector<double>& w) const
+    // array D (P x N). Patch distances use the minimum over the 180-degree rotation when the
+    // orientation is the structure tensor's (whose sign is ambiguous).
+    void weights(const float* q, const Vector3& c, const std::vector<float>& D, double ih2, std::vector<double>& w) const
     {
       thread_local std::vector<float> d2, d2r;
       d2.assign(N, 0.f);
@@ -490,19 +602,6 @@ private:
         thread_local std::vector<NLPSS::Neighbor> near;
         samples->radius_search(c, exclusion, near);
         for (const auto& p : near) w[p.first] = 0;
-      }
-      if (with_alpha && alpha > 0) {
-        thread_local std::vector<NLPSS::Neighbor> nb;
-        samples->radius_search(c, alpha_radius, nb);
-        const double r2 = alpha_radius * alpha_radius;
-        thread_local std::vector<double> g;
-        g.resize(nb.size());
-        double sg = 0;
-        for (std::size_t k = 0; k < nb.size(); ++k) sg += (g[k] = NLPSS::internal::pss_weight(nb[k].second / r2));
-        // Normalised spatial kernel of total weight alpha (Z_t w_t of the paper is unnormalised,
-        // which would make alpha depend on the sampling density).
-        if (sg > 0)
-          for (std::size_t k = 0; k < nb.size(); ++k) w[nb[k].first] += alpha * g[k] / sg;
       }
     }
 
@@ -569,22 +668,6 @@ private:
       }
     }
 
-    // The alpha term: sum of alpha * normalised spatial weights times value, and their sum.
-    void spatial_term(const Vector3& c, double& sw, double& sv) const
-    {
-      sw = sv = 0;
-      if (!(alpha > 0)) return;
-      thread_local std::vector<NLPSS::Neighbor> nb;
-      samples->radius_search(c, alpha_radius, nb);
-      const double r2 = alpha_radius * alpha_radius;
-      double sg = 0, sgv = 0;
-      for (const auto& q : nb) {
-        const double g = NLPSS::internal::pss_weight(q.second / r2);
-        sg += g; sgv += g * value[q.first];
-      }
-      if (sg > 0) { sw = alpha; sv = alpha * sgv / sg; }
-    }
-
     // Stage one of the two-stage estimator: the mean of the patches similar to q (the
     // patch of x itself and those overlapping it are excluded, so the result does not
     // contain the noise of x).
@@ -607,7 +690,7 @@ private:
         return;
       }
       thread_local std::vector<double> w;
-      weights(q, c, desc, inv_h2, false, w);
+      weights(q, c, desc, inv_h2, w);
       double sw = 0;
       for (std::size_t i = 0; i < N; ++i) sw += w[i];
       for (int k = 0; k < P; ++k) {
@@ -628,17 +711,19 @@ private:
     // All weights w~(x, p_j) of the final stage, for the contiguous descriptor q at c.
     void final_weights(const float* q, const Vector3& c, std::size_t sample, std::vector<double>& w) const
     {
-      if (!two_stage) { weights(q, c, desc, inv_h2, true, w); return; }
+      if (!two_stage) { weights(q, c, desc, inv_h2, w); return; }
       thread_local std::vector<float> q2;
       q2.resize(P);
       if (sample != std::size_t(-1)) sample_descriptor(desc2, sample, q2.data());
       else denoised_descriptor(q, c, q2.data());
-      weights(q2.data(), c, desc2, inv_h2_second, true, w);
+      weights(q2.data(), c, desc2, inv_h2_second, w);
     }
 
-    // m_NL at base point c with the contiguous descriptor q (eq. 5 with the alpha blend).
-    double non_local_mean(const float* q, const Vector3& c, std::size_t sample) const
+    // The sums of eq. (5) at base point c with the contiguous descriptor q (the descriptor of
+    // `sample` if it is one).
+    NLPSS::Weighted_sum non_local_sum(const float* q, const Vector3& c, std::size_t sample) const
     {
+      NLPSS::Weighted_sum sum;
       if (indexed) {
         thread_local std::vector<float> q2;
         const float* qq = q;
@@ -652,23 +737,13 @@ private:
         thread_local std::vector<double> ws;
         sparse_weights(qq, c, two_stage ? rows2 : rows1, two_stage ? index2 : index1,
                        two_stage ? inv_h2_second : inv_h2, cand, ws);
-        double sw = 0, sv = 0;
-        spatial_term(c, sw, sv);
-        for (std::size_t a = 0; a < cand.size(); ++a) { sw += ws[a]; sv += ws[a] * value[cand[a]]; }
-        return sw > 0 ? sv / sw : 0.0;
+        for (std::size_t a = 0; a < cand.size(); ++a) sum.add(ws[a], value[cand[a]]);
+        return sum;
       }
       thread_local std::vector<double> w;
       final_weights(q, c, sample, w);
-      double sw = 0, sv = 0;
-      for (std::size_t i = 0; i < N; ++i) { sw += w[i]; sv += w[i] * value[i]; }
-      return sw > 0 ? sv / sw : 0.0;
-    }
-    double non_local_mean_of_sample(std::size_t i) const
-    {
-      thread_local std::vector<float> q;
-      q.resize(P);
-      sample_descriptor(desc, i, q.data());
-      return non_local_mean(q.data(), base[i], i);
+      for (std::size_t i = 0; i < N; ++i) sum.add(w[i], value[i]);
+      return sum;
     }
   };
 

@@ -41,14 +41,13 @@ public:
 private:
   Algebraic_sphere fit(const Vector3& q, const Neighborhood& nb, unsigned& flags) const
   {
-    const PSS_sample_set_3& S = this->samples();
     const double sigma_n2 = 0.75 * 0.75;
     double f = 0; Vector3 grad = Vector3::Zero();
     for (int refit = 0; refit <= 3; ++refit) {
       double sW = 0, sF = 0; Vector3 sGw = Vector3::Zero(), sGF = Vector3::Zero(), sN = Vector3::Zero();
       for (std::size_t i = 0; i < nb.y.size(); ++i) {
         const Vector3 px = -nb.y[i];                 // (q - p_i) / r
-        const Vector3& ni = S.normal(nb.index[i]);
+        const Vector3& ni = nb.n[i];
         const double fx = px.dot(ni);
         double alpha = 1;
         if (refit > 0) alpha = std::exp(-(ni - grad).squaredNorm() / sigma_n2);

@@ -39,11 +39,10 @@ public:
 private:
   Algebraic_sphere fit(const Vector3& q, const Neighborhood& nb, unsigned& flags) const
   {
-    const PSS_sample_set_3& S = this->samples();
     double W = 0; Vector3 c = Vector3::Zero(), n = Vector3::Zero();
     for (std::size_t i = 0; i < nb.y.size(); ++i) {
       const double w = NLPSS::internal::pss_weight(nb.d2[i]);
-      W += w; c += w * nb.y[i]; n += w * S.normal(nb.index[i]);
+      W += w; c += w * nb.y[i]; n += w * nb.n[i];
     }
     if (!(W > 0) || n.norm() < 1e-6 * W) return this->fallback_plane(q, nb, flags);
     return Algebraic_sphere::plane(q, nb.radius, c / W, n.normalized());

@@ -19,6 +19,29 @@
 
 namespace CGAL {
 namespace NLPSS {
+
+/*!
+\ingroup PkgNLPSSAlgorithms
+\brief What a filtering or detail-enhancement run did. Converts to `bool` (false: cancelled
+by the callback, and then the points are unchanged).
+
+A sample is <em>held back</em>, i.e. left at its input position with its input normal, when
+its result is not finite or would move it farther than the bound `max(1, |beta|) t0` from its
+input position (beta = 1 for filtering): such a result is an extrapolated fit (an isolated
+outlier, a layer of a misregistered scan drawn onto another), not a point of the surface near
+the sample.
+*/
+struct Point_set_processing_result
+{
+  bool completed = false;           ///< false if the callback cancelled
+  std::size_t moved = 0;            ///< samples replaced by their result
+  std::size_t held_back_far = 0;    ///< held back: the result is farther than the bound
+  std::size_t held_back_not_finite = 0;  ///< held back: the result is not finite
+  double t0 = 0;                    ///< the unit of the bound (the operator's t0)
+  std::size_t held_back() const { return held_back_far + held_back_not_finite; }
+  explicit operator bool() const { return completed; }
+};
+
 namespace internal {
 
 template <class PointRange, class NP>
@@ -59,31 +82,44 @@ void write_back(PointRange& points, const NP& np, const std::vector<Vector3>& po
   }
 }
 
-// Pi^t0(p_i) + beta_i m_NL(p_i) n^t0 for every sample (beta = 1 is filtering).
-// Bound: a result farther than 2 t0 from every input sample (or not finite) is an
-// extrapolated fit, not a surface point (an isolated outlier whose support grew far beyond
-// t0, a nearly degenerate neighbourhood: found by the fuzzer); the sample is then kept
-// where it is, with its own normal.
+// Pi^t0(p_i) + beta_i (Pi(p_i) - Pi^t0(p_i)) for every sample: eq. (12), the detail of the
+// result over S_t0 scaled by beta (beta = 1 is filtering). Samples whose result is not finite
+// or farther than max(1, |beta|) t0 from their input are held back (see
+// Point_set_processing_result).
 template <class ConcurrencyTag, class Surface, class Beta>
-bool displaced_samples(const Surface& s, const Beta& beta, std::vector<Vector3>& pos, std::vector<Vector3>& nor,
-                       const Callback& cb)
+Point_set_processing_result displaced_samples(const Surface& s, const Beta& beta, std::vector<Vector3>& pos,
+                                              std::vector<Vector3>& nor, const Callback& cb)
 {
   const std::size_t N = s.samples().size();
-  const double bound2 = 4 * s.t0() * s.t0();
   pos.resize(N);
   nor.resize(N);
-  return parallel_for<ConcurrencyTag>(
+  std::vector<char> state(N, 0);  // 0 moved, 1 too far, 2 not finite
+  Point_set_processing_result res;
+  res.t0 = s.t0();
+  res.completed = parallel_for<ConcurrencyTag>(
       N,
       [&](std::size_t i) {
-        const double mnl = s.non_local_displacement(i);
-        pos[i] = s.base_point(i) + beta(i) * mnl * s.base_normal(i);  // eq. (10) / eq. (12)
-        nor[i] = s.base_normal(i);
-        if (!pos[i].allFinite() || !nor[i].allFinite() || !(s.samples().nearest(pos[i]).second <= bound2)) {
+        const double b = beta(i);
+        const PSS_projection r = s.project_sample(i);
+        const Vector3& c = s.base_point(i);
+        pos[i] = c + b * (r.point - c);  // eq. (10) / eq. (12)
+        const Vector3 n = s.base_normal(i) + b * (r.normal - s.base_normal(i));
+        nor[i] = n.norm() > 1e-12 ? Vector3(n.normalized()) : s.base_normal(i);
+        const double bound = (std::max)(1.0, std::abs(b)) * s.t0();
+        if (!pos[i].allFinite() || !nor[i].allFinite()) state[i] = 2;
+        else if (!((pos[i] - s.samples().point(i)).norm() <= bound)) state[i] = 1;
+        if (state[i]) {
           pos[i] = s.samples().point(i);
           nor[i] = s.samples().normal(i);
         }
       },
       cb);
+  for (char c : state) {
+    if (c == 0) ++res.moved;
+    else if (c == 1) ++res.held_back_far;
+    else ++res.held_back_not_finite;
+  }
+  return res;
 }
 
 template <class ConcurrencyTag, class GT, class PointRange, class NP>
@@ -99,25 +135,26 @@ build_operator(const PointRange& points, const Parameters& prm, const NP& np, co
 
 /*!
 \ingroup PkgNLPSSAlgorithms
-\brief Filtering: replaces every sample by its NLPSS projection Pi_NL(p_i) (eq. 10) and its
-normal by n^t0 there, with an operator already built over exactly these points.
-Keeps the number and the order of the points. No result is farther than 2 t0 from the input:
-a sample whose projection would be (an extrapolated fit, e.g. an isolated outlier) is left
-unchanged; remove outliers first (`nlpss_remove_outliers()`). Returns false if the `callback` cancelled;
-the points are then unchanged.
+\brief Filtering: replaces every sample by its result on the NLPSS, Pi_NL(p_i) (eq. 10)
+blended with the fallback where nothing similar was found, and its normal by the result's
+normal, with an operator already built over exactly these points.
+Keeps the number and the order of the points. No sample moves farther than t0: a sample
+whose result would (an extrapolated fit, e.g. an isolated outlier) is held back, i.e. left
+unchanged, and counted in the result; remove outliers first (`nlpss_remove_outliers()`).
+\return what was done (false if the `callback` cancelled; the points are then unchanged).
 */
 template <class ConcurrencyTag, class PointRange, class GT, class LM, class CT,
           class NamedParameters = parameters::Default_named_parameters>
-bool nlpss_smooth_point_set(PointRange& points, const Non_local_point_set_surface_3<GT, LM, CT>& nlpss,
-                            const NamedParameters& np = parameters::default_values())
+NLPSS::Point_set_processing_result
+nlpss_smooth_point_set(PointRange& points, const Non_local_point_set_surface_3<GT, LM, CT>& nlpss,
+                       const NamedParameters& np = parameters::default_values())
 {
   NLPSS::internal::check_built_over(nlpss, points);
   std::vector<NLPSS::Vector3> pos, nor;
-  if (!NLPSS::internal::displaced_samples<ConcurrencyTag>(nlpss, [](std::size_t) { return 1.0; }, pos, nor,
-                                                          NLPSS::internal::get_callback(np)))
-    return false;
-  NLPSS::internal::write_back(points, np, pos, nor);
-  return true;
+  const auto res = NLPSS::internal::displaced_samples<ConcurrencyTag>(nlpss, [](std::size_t) { return 1.0; }, pos, nor,
+                                                                      NLPSS::internal::get_callback(np));
+  if (res) NLPSS::internal::write_back(points, np, pos, nor);
+  return res;
 }
 
 /*!
@@ -127,35 +164,33 @@ bool nlpss_smooth_point_set(PointRange& points, const Non_local_point_set_surfac
 \throws NLPSS::Invalid_point_set, NLPSS::Invalid_parameter on bad input.
 */
 template <class ConcurrencyTag, class PointRange, class NamedParameters = parameters::Default_named_parameters>
-bool nlpss_smooth_point_set(PointRange& points, const NLPSS::Parameters& prm,
-                            const NamedParameters& np = parameters::default_values())
+NLPSS::Point_set_processing_result nlpss_smooth_point_set(PointRange& points, const NLPSS::Parameters& prm,
+                                                          const NamedParameters& np = parameters::default_values())
 {
   using GT = typename NLPSS::internal::Range_access<PointRange, NamedParameters>::Geom_traits;
   const auto cb = NLPSS::internal::get_callback(np);
   try {
-    const auto s = NLPSS::internal::build_operator<ConcurrencyTag, GT>(points, prm, np, NLPSS::internal::sub_callback(cb, 0, 0.5));
-    std::vector<NLPSS::Vector3> pos, nor;
-    if (!NLPSS::internal::displaced_samples<ConcurrencyTag>(s, [](std::size_t) { return 1.0; }, pos, nor,
-                                                            NLPSS::internal::sub_callback(cb, 0.5, 1)))
-      return false;
-    NLPSS::internal::write_back(points, np, pos, nor);
+    const auto s = NLPSS::internal::build_operator<ConcurrencyTag, GT>(points, prm, np, NLPSS::internal::sub_callback(cb, 0, 0.95));
+    return nlpss_smooth_point_set<ConcurrencyTag>(points, s, np.callback(NLPSS::internal::sub_callback(cb, 0.95, 1)));
   } catch (const NLPSS::Operation_cancelled&) {
-    return false;
+    return NLPSS::Point_set_processing_result();
   }
-  return true;
 }
 
 /*!
 \ingroup PkgNLPSSAlgorithms
-\brief Detail enhancement (eq. 12): p_i becomes Pi^t0(p_i) + beta m_NL(p_i) n^t0. `beta` is a
-number or a readable property map from the range's value type to a number: beta > 1
-enhances, 0 to 1 smooths towards S_t0 (0 gives S_t0, 1 is filtering), negative reverses.
-As in filtering, a sample whose result would be farther than 2 t0 from the input is left unchanged.
+\brief Detail enhancement (eq. 12): p_i becomes Pi^t0(p_i) + beta (Pi(p_i) - Pi^t0(p_i)), the
+detail of the result over S_t0 scaled by beta (beta m_NL(p_i) n^t0 where the non-local term
+holds). `beta` is a number or a readable property map from the range's value type to a
+number: beta > 1 enhances, 0 to 1 smooths towards S_t0 (0 gives S_t0, 1 is filtering),
+negative reverses. As in filtering, a sample whose result would move farther than
+max(1, |beta|) t0 is held back.
 */
 template <class ConcurrencyTag, class PointRange, class GT, class LM, class CT, class Beta,
           class NamedParameters = parameters::Default_named_parameters>
-bool nlpss_enhance_point_set(PointRange& points, const Non_local_point_set_surface_3<GT, LM, CT>& nlpss,
-                             const Beta& beta, const NamedParameters& np = parameters::default_values())
+NLPSS::Point_set_processing_result
+nlpss_enhance_point_set(PointRange& points, const Non_local_point_set_surface_3<GT, LM, CT>& nlpss,
+                        const Beta& beta, const NamedParameters& np = parameters::default_values())
 {
   NLPSS::internal::check_built_over(nlpss, points);
   std::vector<double> b;
@@ -167,33 +202,33 @@ bool nlpss_enhance_point_set(PointRange& points, const Non_local_point_set_surfa
   for (double x : b)
     if (!std::isfinite(x)) throw NLPSS::Invalid_parameter("beta must be finite");
   std::vector<NLPSS::Vector3> pos, nor;
-  if (!NLPSS::internal::displaced_samples<ConcurrencyTag>(nlpss, [&](std::size_t i) { return b[i]; }, pos, nor,
-                                                          NLPSS::internal::get_callback(np)))
-    return false;
-  NLPSS::internal::write_back(points, np, pos, nor);
-  return true;
+  const auto res = NLPSS::internal::displaced_samples<ConcurrencyTag>(nlpss, [&](std::size_t i) { return b[i]; }, pos, nor,
+                                                                      NLPSS::internal::get_callback(np));
+  if (res) NLPSS::internal::write_back(points, np, pos, nor);
+  return res;
 }
 
 /// \ingroup PkgNLPSSAlgorithms
 /// Detail enhancement with the APSS-based NLPSS built from `points`.
 template <class ConcurrencyTag, class PointRange, class Beta, class NamedParameters = parameters::Default_named_parameters>
-bool nlpss_enhance_point_set(PointRange& points, const NLPSS::Parameters& prm, const Beta& beta,
-                             const NamedParameters& np = parameters::default_values())
+NLPSS::Point_set_processing_result nlpss_enhance_point_set(PointRange& points, const NLPSS::Parameters& prm,
+                                                           const Beta& beta,
+                                                           const NamedParameters& np = parameters::default_values())
 {
   using GT = typename NLPSS::internal::Range_access<PointRange, NamedParameters>::Geom_traits;
   const auto cb = NLPSS::internal::get_callback(np);
   try {
-    const auto s = NLPSS::internal::build_operator<ConcurrencyTag, GT>(points, prm, np, NLPSS::internal::sub_callback(cb, 0, 0.5));
-    return nlpss_enhance_point_set<ConcurrencyTag>(points, s, beta, np.callback(NLPSS::internal::sub_callback(cb, 0.5, 1)));
+    const auto s = NLPSS::internal::build_operator<ConcurrencyTag, GT>(points, prm, np, NLPSS::internal::sub_callback(cb, 0, 0.95));
+    return nlpss_enhance_point_set<ConcurrencyTag>(points, s, beta, np.callback(NLPSS::internal::sub_callback(cb, 0.95, 1)));
   } catch (const NLPSS::Operation_cancelled&) {
-    return false;
+    return NLPSS::Point_set_processing_result();
   }
 }
 
 /*!
 \ingroup PkgNLPSSAlgorithms
-\brief Outlier scores (eq. 13): |f_NL(p_i)| = |m(p_i) - m_NL(p_i)| for every sample, in the
-order of the range. Samples far from any similar, well represented structure score high.
+\brief Outlier scores (eq. 13): |f(p_i)|, the distance of every sample to the result
+(|m(p_i) - m_NL(p_i)| where the non-local term holds), in the order of the range. Samples far from any similar, well represented structure score high.
 Returns an empty vector if the `callback` cancelled.
 */
 template <class ConcurrencyTag, class GT, class LM, class CT>

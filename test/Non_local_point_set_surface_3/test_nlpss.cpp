@@ -61,26 +61,88 @@ TEST(NLPSS, NoiseFreePlaneGivesZero)
   }
 }
 
-TEST(NLPSS, HugeAlphaGivesTheSpatialMeanOfDisplacements)
+// The paper's claim (ii): with a huge alpha the NLPSS is its local model at the fallback
+// scale, at the samples and away from them; with alpha = 0 it is the non-local mean alone.
+TEST(NLPSS, HugeAlphaGivesTheLocalModelAndZeroTheNonLocalMean)
 {
-  const Mesh mesh = make_shape("sphere");
+  const Mesh mesh = make_shape("bumpy_sphere");
   const Point_list pts = sample(mesh, 4000, 0.005 * bbox_diagonal(mesh), 3);
-  Parameters prm = Parameters::paper();  // averages the raw displacements m(p_i)
-  prm.alpha = 1e12;
   const auto samples = make_samples(pts);
+  Parameters prm;
+  prm.alpha = 1e12;
   NLPSS s(samples, prm);
-  const double r = s.t0(), r2 = r * r;
-  for (std::size_t i = 0; i < samples->size(); i += 401) {
-    std::vector<CGAL::NLPSS::Neighbor> nb;
-    samples->radius_search(s.base_point(i), r, nb);
-    double sw = 0, sv = 0;
-    for (const auto& q : nb) {
-      const double w = CGAL::NLPSS::internal::pss_weight(q.second / r2);
-      sw += w; sv += w * s.displacement(q.first);
-    }
-    EXPECT_NEAR(s.non_local_displacement(i), sv / sw, 1e-9 * r);
+  const auto& f = s.fallback_surface();
+  const double sp = samples->average_spacing();
+  for (std::size_t i = 0; i < samples->size(); i += 97) {
+    EXPECT_LT(s.confidence(i), 1e-6);
+    EXPECT_LT((s.project_sample(i).point - f.project(samples->point(i)).point).norm(), 1e-6 * sp);
+    const Vector3 x = samples->point(i) + 0.7 * sp * samples->normal(i);
+    EXPECT_NEAR(s.evaluate(x).value, f.evaluate(x).value, 1e-6 * sp);
+    EXPECT_LT((s.project(x).point - f.project(x).point).norm(), 1e-6 * sp);
+  }
+  prm.alpha = 0;
+  NLPSS z(samples, prm);
+  for (std::size_t i = 0; i < samples->size(); i += 97) {
+    EXPECT_EQ(z.confidence(i), 1.0);
+    EXPECT_LT((z.project_sample(i).point - (z.base_point(i) + z.non_local_displacement(i) * z.base_normal(i))).norm(), 1e-12);
   }
 }
+
+// The fallback scale: small where the local model fits the clean samples to the precision of
+// their sampling, larger with noise; a given scale is used as it is.
+TEST(NLPSS, FallbackScaleIsCrossValidated)
+{
+  const Mesh mesh = make_shape("dimpled_sphere");
+  const double diag = bbox_diagonal(mesh);
+  auto chosen = [&](double sigma, std::optional<Length> given = std::nullopt) {
+    const auto samples = make_samples(sample(mesh, 20000, sigma * diag, 5));
+    Parameters prm;
+    prm.fallback_scale = given;
+    const NLPSS s(samples, prm);
+    const auto& sel = s.fallback_scale_selection();
+    EXPECT_EQ(sel.scale, s.fallback_surface().scale());
+    EXPECT_EQ(sel.automatic, !given);
+    EXPECT_GE(sel.queries, 3000u);
+    std::printf("sigma %.2f %%: fallback scale %.3g s (cv rms %.3g)\n", 100 * sigma, sel.scale / samples->average_spacing(),
+                sel.prediction_rms);
+    return sel.scale / samples->average_spacing();
+  };
+  EXPECT_LE(chosen(0.0), 3.0);
+  EXPECT_GE(chosen(0.005), 6.0);
+  EXPECT_NEAR(chosen(0.005, Length::spacings(4.5)), 4.5, 1e-12);
+}
+
+// Noise-free input keeps the accuracy of the local APSS at a fine scale: where no patch is
+// similar within the (tiny) h, the result is the local model, not the coarse surface.
+struct Clean_case { const char* shape; std::size_t n; };
+class NLPSS_clean : public ::testing::TestWithParam<Clean_case> {};
+
+TEST_P(NLPSS_clean, NoiseFreeInputKeepsTheLocalModelsAccuracy)
+{
+  const Clean_case c = GetParam();
+  Mesh mesh;
+  if (std::string(c.shape) == "fandisk") {
+    if (!load_mesh(std::string(NLPSS_SHARED_DATA) + "/cgal/meshes/fandisk.off", mesh)) GTEST_SKIP() << "no fandisk.off";
+  } else {
+    mesh = make_shape(c.shape);
+  }
+  const Ground_truth gt(mesh);
+  const Point_list pts = sample(mesh, c.n, 0.0, 23);
+  const auto samples = make_samples(pts);
+  Point_list apss = pts;
+  CGAL::project_onto_point_set_surface<CGAL::Parallel_tag>(apss, CGAL::APSS_surface_3<K>(samples, Length::spacings(3)), np());
+  const NLPSS s(samples, Parameters());
+  const double local = gt.errors(apss).rms, nl = gt.errors(as_points(pts, filtered(s))).rms;
+  std::printf("%s, %zu noise-free samples: APSS at 3 s %.4g, NLPSS %.4g (%.3fx), fallback %.3g s\n", c.shape, c.n, local, nl,
+              nl / local, s.fallback_surface().scale() / samples->average_spacing());
+  EXPECT_LE(nl, 1.1 * local);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shapes, NLPSS_clean,
+                         ::testing::Values(Clean_case{"dimpled_sphere", 20000}, Clean_case{"ridged_torus", 20000},
+                                           Clean_case{"studded_plane", 20000}, Clean_case{"facade", 30000},
+                                           Clean_case{"fandisk", 20000}),
+                         [](const ::testing::TestParamInfo<Clean_case>& i) { return std::string(i.param.shape); });
 
 TEST(NLPSS, InvariantUnderSimilarityAndDescriptorsOfRotatedCopyMatch)
 {
@@ -123,12 +185,14 @@ TEST(NLPSS, ProjectionIsIdempotentAndMatchesSamplePath)
     const auto a = s.project_sample(i);
     const auto b = s.project(s.samples().point(i));
     EXPECT_LT((a.point - b.point).norm(), 1e-6 * s.samples().average_spacing());
-    // Idempotence off the samples (at a sample the leave-one-out patch is used, so the
-    // projection of a sample and of its image use slightly different descriptors).
+    // Idempotence off the samples, up to the blend with the fallback: its projection moves the
+    // image along S_t0 (measured up to 1.7e-3 s), which moves the base point and the weights.
+    // (At a sample the leave-one-out patch is used, so the projection of a sample and of its
+    // image use slightly different descriptors.)
     const Vector3 x = s.samples().point(i) + 0.3 * s.samples().average_spacing() * Vector3(0.6, -0.48, 0.64);
     const auto d = s.project(x);
     const auto c = s.project(d.point);
-    EXPECT_LT((c.point - d.point).norm(), 1e-3 * s.samples().average_spacing());
+    EXPECT_LT((c.point - d.point).norm(), 5e-3 * s.samples().average_spacing());
   }
 }
 
@@ -145,6 +209,7 @@ TEST(NLPSS, SequentialEqualsParallelBitForBit)
     ASSERT_EQ(par.base_point(i), seq.base_point(i));
     ASSERT_EQ(par.descriptor(i), seq.descriptor(i));
   }
+  for (std::size_t i = 0; i < samples->size(); ++i) ASSERT_EQ(par.project_sample(i).point, seq.project_sample(i).point);
   const auto a = filtered(par), b = filtered(again);
   for (std::size_t i = 0; i < a.size(); i += 7) ASSERT_EQ(a[i], b[i]);
   Point_list p1 = pts, p2 = pts;

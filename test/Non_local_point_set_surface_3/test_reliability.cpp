@@ -7,7 +7,8 @@
 //    (the reader fails, or PSS_sample_set_3 throws Invalid_point_set with a clear message) or a
 //    correct result (relative tolerances at 1e12 and 1e-12); the table of what each file gets
 //    is doc/Non_local_point_set_surface_3/bad_input.md;
-//  - no filtered point farther than 2 t0 from the input, on every test shape with outliers;
+//  - no sample moved farther than t0 by filtering (max(1, |beta|) t0 by enhancement), on every
+//    test shape with outliers and on the merged bunny range scans;
 //  - filtering, enhancement and outlier scores bit-identical across runs and across 1 and 2
 //    TBB threads. (Concurrent evaluation of one implicit function object from all TBB threads
 //    against sequential evaluation is test_reconstruction's
@@ -118,22 +119,25 @@ bool read(const std::string& path, Point_list& pts)
   }
 }
 
-double nearest_distance(const CGAL::PSS_sample_set_3& s, const Point& p)
+// Filtering keeps every point finite and within t0 of its input position; the samples held
+// back are exactly those left at their input position, and the counts add up.
+void expect_bounded(const NLPSS& nl, const Point_list& input, const Point_list& filtered,
+                    const CGAL::NLPSS::Point_set_processing_result& res, const std::string& what)
 {
-  return std::sqrt(s.nearest(Vector3(p.x(), p.y(), p.z())).second);
-}
-
-// Filtering keeps every point finite and within 2 t0 of the input.
-void expect_bounded(const NLPSS& nl, const Point_list& filtered, const std::string& what)
-{
-  const double bound = 2 * nl.t0();
+  ASSERT_TRUE(res.completed) << what;
+  ASSERT_EQ(res.moved + res.held_back(), input.size()) << what;
+  EXPECT_EQ(res.t0, nl.t0()) << what;
   double worst = 0;
-  for (const auto& p : filtered) {
+  std::size_t unmoved = 0;
+  for (std::size_t i = 0; i < input.size(); ++i) {
+    const Point_with_normal& p = filtered[i];
     ASSERT_TRUE(std::isfinite(p.first.x()) && std::isfinite(p.first.y()) && std::isfinite(p.first.z())) << what;
     ASSERT_TRUE(std::isfinite(p.second.x()) && std::isfinite(p.second.y()) && std::isfinite(p.second.z())) << what;
-    worst = (std::max)(worst, nearest_distance(nl.samples(), p.first));
+    worst = (std::max)(worst, std::sqrt(CGAL::squared_distance(p.first, input[i].first)));
+    if (p.first == input[i].first) ++unmoved;
   }
-  EXPECT_LE(worst, bound) << what << ": a filtered point is " << worst / nl.t0() << " t0 from the input";
+  EXPECT_LE(worst, nl.t0()) << what << ": a sample moved " << worst / nl.t0() << " t0";
+  EXPECT_GE(unmoved, res.held_back()) << what;
 }
 
 } // namespace
@@ -172,8 +176,8 @@ TEST(BadInput, EveryCatalogueFileGetsACleanErrorOrACorrectResult)
     CGAL::project_onto_point_set_surface<CGAL::Parallel_tag>(local, APSS(s, Length::spacings(6)), np());
     Point_list filtered = pts;
     const NLPSS nl(s, Parameters());
-    ASSERT_TRUE(CGAL::nlpss_smooth_point_set<CGAL::Parallel_tag>(filtered, nl, np()));
-    expect_bounded(nl, filtered, c.file);
+    const auto res = CGAL::nlpss_smooth_point_set<CGAL::Parallel_tag>(filtered, nl, np());
+    expect_bounded(nl, pts, filtered, res, c.file);
     double worst_local = 0, worst_nl = 0;
     for (std::size_t i = 0; i < pts.size(); ++i) {
       worst_local = (std::max)(worst_local, error(local[i].first));
@@ -187,7 +191,7 @@ TEST(BadInput, EveryCatalogueFileGetsACleanErrorOrACorrectResult)
   }
 }
 
-TEST(BadInput, FilteredPointsStayWithinTwoT0OnEveryShapeWithOutliers)
+TEST(BadInput, FilteredPointsMoveAtMostT0OnEveryShapeWithOutliers)
 {
   for (const char* name : {"sphere", "dimpled_sphere", "bumpy_sphere", "blob", "torus", "ridged_torus",
                            "studded_plane", "plane"}) {
@@ -212,12 +216,37 @@ TEST(BadInput, FilteredPointsStayWithinTwoT0OnEveryShapeWithOutliers)
       prm.t1 = Length::spacings(t0 / 5);
       const NLPSS nl(s, prm);
       Point_list filtered = pts;
-      ASSERT_TRUE(CGAL::nlpss_smooth_point_set<CGAL::Parallel_tag>(filtered, nl, np()));
-      expect_bounded(nl, filtered, std::string(name) + " t0 = " + std::to_string(t0) + " s");
+      const auto res = CGAL::nlpss_smooth_point_set<CGAL::Parallel_tag>(filtered, nl, np());
+      expect_bounded(nl, pts, filtered, res, std::string(name) + " t0 = " + std::to_string(t0) + " s");
+      // Enhancement: at most max(1, |beta|) t0.
+      for (double beta : {-2.0, 0.0, 3.0}) {
+        Point_list enhanced = pts;
+        ASSERT_TRUE(CGAL::nlpss_enhance_point_set<CGAL::Parallel_tag>(enhanced, nl, beta, np()));
+        for (std::size_t i = 0; i < pts.size(); ++i)
+          ASSERT_LE(std::sqrt(CGAL::squared_distance(enhanced[i].first, pts[i].first)), (std::max)(1.0, std::abs(beta)) * nl.t0())
+              << name << " beta " << beta;
+      }
       const std::vector<double> score = CGAL::nlpss_outlier_scores<CGAL::Parallel_tag>(nl);
       for (double x : score) ASSERT_TRUE(std::isfinite(x));
     }
   }
+}
+
+// Merged raw range scans (misregistered layers, stray points): a sample whose result lies on
+// another layer or far from it is held back, so none moves more than t0 (the driver reports
+// the count). Every 8th sample of the 10 scans, 45k samples.
+TEST(BadInput, MergedRangeScansMoveAtMostT0)
+{
+  const Point_list pts = bunny_range_scans(std::string(NLPSS_SHARED_DATA) + "/stanford_bunny/scans", 8);
+  if (pts.empty()) GTEST_SKIP() << "the bunny range scans are not in " << NLPSS_SHARED_DATA;
+  ASSERT_GT(pts.size(), 40000u);
+  const NLPSS nl(std::make_shared<const CGAL::PSS_sample_set_3>(pts, np()), Parameters());
+  Point_list filtered = pts;
+  const auto res = CGAL::nlpss_smooth_point_set<CGAL::Parallel_tag>(filtered, nl, np());
+  std::printf("merged bunny scans: %zu samples, t0 = %.3g, %zu held back (%zu too far, %zu not finite)\n", pts.size(),
+              nl.t0(), res.held_back(), res.held_back_far, res.held_back_not_finite);
+  expect_bounded(nl, pts, filtered, res, "merged bunny scans");
+  EXPECT_LT(res.held_back(), pts.size() / 100);
 }
 
 // CGAL 5.5's PLY reader crashes on a property before any element (found by the fuzzer):

@@ -73,10 +73,15 @@ struct Parameters
   std::optional<double> h;
   /// Multiplier of the automatic h.
   double h_factor = 1.0;
-  /// Weight alpha of the spatial fallback kernel (paper section III.C, last paragraph).
-  double alpha = 0.01;
-  /// Scale of the spatial fallback kernel; default t0.
-  std::optional<Length> alpha_scale;
+  /// Weight alpha of the fallback (paper section III.C, last paragraph): where the sum W of
+  /// the similarity weights is small against alpha times the mass M of the fallback's kernel,
+  /// the result is the local model at the fallback scale (its samples count as alpha
+  /// perfectly similar patches each): lambda = W / (W + alpha M). 0 disables the fallback
+  /// (the non-local mean alone, S_t0 where nothing is similar).
+  double alpha = 1.0;
+  /// Scale t_f of the fallback local model. Default: chosen by cross-validation
+  /// (`Scale_selection`), about t1 or less on clean input and larger on noisy input.
+  std::optional<Length> fallback_scale;
   Orientation orientation = Orientation::structure_tensor;
   Estimator estimator = Estimator::displacement;
   /// Patch values relative to the coarse surface: M(i, j) = f^t1(x_ij) - f^t0(x_ij), with
@@ -144,7 +149,7 @@ struct Parameters
     if (!(second_stage_h_factor > 0) || !std::isfinite(second_stage_h_factor))
       throw Invalid_parameter("second_stage_h_factor must be finite and positive");
     if (!(alpha >= 0) || !std::isfinite(alpha)) throw Invalid_parameter("alpha must be finite and non-negative");
-    if (alpha_scale) alpha_scale->check_positive("alpha_scale");
+    if (fallback_scale) fallback_scale->check_positive("the fallback scale");
     if (exclusion_radius && (!(exclusion_radius->value >= 0) || !std::isfinite(exclusion_radius->value)))
       throw Invalid_parameter("exclusion_radius must be finite and >= 0");
   }

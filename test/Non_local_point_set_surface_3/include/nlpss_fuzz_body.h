@@ -7,7 +7,7 @@
 //
 // Input: one byte choosing the reader (0: PLY, 1: XYZ, 2: OFF, modulo 3), then the file's
 // bytes. Accepted point sets of at most `max_points` samples are filtered by a small NLPSS;
-// every filtered point must be finite and within 2 t0 of the input, else abort().
+// every filtered point must be finite and within t0 of its input position, else abort().
 #ifndef NLPSS_FUZZ_BODY_H
 #define NLPSS_FUZZ_BODY_H
 
@@ -82,11 +82,10 @@ inline Outcome run(const std::uint8_t* data, std::size_t size, std::size_t max_p
   const CGAL::Non_local_point_set_surface_3<K, CGAL::APSS_surface_3<K>, CGAL::Sequential_tag> nl(samples, prm);
   std::vector<Pwn> out = pts;
   if (!CGAL::nlpss_smooth_point_set<CGAL::Sequential_tag>(out, nl, np)) fail("filtering cancelled without a callback");
-  const double bound = 2 * nl.t0();
-  for (const Pwn& p : out) {
-    const CGAL::NLPSS::Vector3 q(p.first.x(), p.first.y(), p.first.z());
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const CGAL::NLPSS::Vector3 q(out[i].first.x(), out[i].first.y(), out[i].first.z());
     if (!q.allFinite()) fail("a filtered point is not finite");
-    if (!(std::sqrt(samples->nearest(q).second) <= bound)) fail("a filtered point is farther than 2 t0 from the input");
+    if (!((q - samples->point(i)).norm() <= nl.t0())) fail("a sample moved farther than t0");
   }
   for (std::size_t i = 0; i < samples->size(); ++i)
     if (!std::isfinite(nl.value_at_sample(i))) fail("an outlier score is not finite");

@@ -11,13 +11,16 @@
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/IO/polygon_soup_io.h>
 #include <CGAL/jet_estimate_normals.h>
 #include <CGAL/property_map.h>
 
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <fstream>
 #include <functional>
+#include <sstream>
 #include <map>
 #include <random>
 #include <string>
@@ -156,9 +159,124 @@ inline std::function<double(const Vector&)> bump_field(int count, double amplitu
   };
 }
 
+// A building facade: a flat wall (z = 0) with a grid of identical recessed arched windows
+// with sharp edges (an open surface). The numbers were fixed before any measurement on it:
+// windows 1 wide, a 1 x 1 rectangle under a semicircular arch of radius 0.5 (opening 1.5
+// high, the arch a 32-gon), recessed 0.2 (vertical side walls, flat back); 16 columns x 12
+// rows at a pitch of 2 x 2.5, wall 32 x 30. Area 1135.5, so at 100 000 samples the average
+// spacing is about 0.09: windows about 11 spacings wide, recessed about 2.2.
+inline Mesh facade_mesh()
+{
+  const int columns = 16, rows = 12, arch_segments = 32;
+  const double pitch_x = 2.0, pitch_y = 2.5, half_width = 0.5, depth = 0.2;
+  // Window outline, counter-clockwise about the cell centre (0, 0): bottom edge, right side,
+  // arch (centre (0, 0.25)), left side; straight parts subdivided for less slender triangles.
+  std::vector<std::array<double, 2>> outline;
+  for (int k = 0; k < 4; ++k) outline.push_back({-half_width + 0.25 * k, -0.75});
+  for (int k = 0; k < 4; ++k) outline.push_back({half_width, -0.75 + 0.25 * k});
+  for (int k = 0; k < arch_segments; ++k) {
+    const double a = M_PI * k / arch_segments;
+    outline.push_back({half_width * std::cos(a), 0.25 + half_width * std::sin(a)});
+  }
+  for (int k = 0; k < 4; ++k) outline.push_back({-half_width, 0.25 - 0.25 * k});
+  const std::size_t m = outline.size();
+  // Where the ray from the centre through q leaves the cell [-1, 1] x [-1.25, 1.25].
+  auto on_border = [&](const std::array<double, 2>& q) {
+    const double s = (std::min)(q[0] != 0 ? 0.5 * pitch_x / std::abs(q[0]) : 1e300,
+                                q[1] != 0 ? 0.5 * pitch_y / std::abs(q[1]) : 1e300);
+    return std::array<double, 2>{s * q[0], s * q[1]};
+  };
+  // The cell corner between the border points a and b (counter-clockwise), if they lie on
+  // different sides.
+  auto corner_between = [&](const std::array<double, 2>& a, const std::array<double, 2>& b, std::array<double, 2>& c) {
+    const double X = 0.5 * pitch_x, Y = 0.5 * pitch_y;
+    auto side = [&](const std::array<double, 2>& p) {  // 0 right, 1 top, 2 left, 3 bottom
+      if (std::abs(p[0] - X) < 1e-12 && p[1] > -Y + 1e-12) return 0;
+      if (std::abs(p[1] - Y) < 1e-12 && p[0] < X - 1e-12) return 1;
+      if (std::abs(p[0] + X) < 1e-12 && p[1] < Y - 1e-12) return 2;
+      return 3;
+    };
+    const int sa = side(a), sb = side(b);
+    if (sa == sb) return false;
+    const std::array<std::array<double, 2>, 4> corners = {{{X, Y}, {-X, Y}, {-X, -Y}, {X, -Y}}};
+    c = corners[sa];  // the corner that ends side sa counter-clockwise
+    return true;
+  };
+  Mesh mesh;
+  mesh.name = "facade";
+  auto add = [&](double x, double y, double z) {
+    mesh.vertices.emplace_back(x, y, z);
+    return std::uint32_t(mesh.vertices.size() - 1);
+  };
+  // A triangle, oriented so that its normal has a positive dot product with `up`.
+  auto triangle = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c, const Vector& up) {
+    const Vector n = CGAL::cross_product(mesh.vertices[b] - mesh.vertices[a], mesh.vertices[c] - mesh.vertices[a]);
+    if (n * up < 0) std::swap(b, c);
+    mesh.faces.push_back({a, b, c});
+  };
+  const Vector up(0, 0, 1);
+  for (int cx = 0; cx < columns; ++cx)
+    for (int cy = 0; cy < rows; ++cy) {
+      const double ox = pitch_x * (cx + 0.5), oy = pitch_y * (cy + 0.5);
+      std::vector<std::uint32_t> front(m), back(m);
+      for (std::size_t k = 0; k < m; ++k) {
+        front[k] = add(ox + outline[k][0], oy + outline[k][1], 0);
+        back[k] = add(ox + outline[k][0], oy + outline[k][1], -depth);
+      }
+      const std::uint32_t centre = add(ox, oy, -depth);
+      for (std::size_t k = 0; k < m; ++k) {
+        const std::size_t k1 = (k + 1) % m;
+        triangle(centre, back[k], back[k1], up);  // the back of the recess (convex: a fan)
+        // Side wall, facing the window's axis.
+        const Vector inward(-(outline[k][0] + outline[k1][0]), -(outline[k][1] + outline[k1][1]), 0);
+        triangle(front[k], front[k1], back[k1], inward);
+        triangle(front[k], back[k1], back[k], inward);
+        // Wall between the outline edge and the cell border: a convex region (between the
+        // rays from the centre through both ends), fanned from the outline vertex k.
+        const auto rk = on_border(outline[k]), rk1 = on_border(outline[k1]);
+        const std::uint32_t bk = add(ox + rk[0], oy + rk[1], 0), bk1 = add(ox + rk1[0], oy + rk1[1], 0);
+        triangle(front[k], front[k1], bk1, up);
+        std::array<double, 2> c;
+        if (corner_between(rk, rk1, c)) {
+          const std::uint32_t bc = add(ox + c[0], oy + c[1], 0);
+          triangle(front[k], bk1, bc, up);
+          triangle(front[k], bc, bk, up);
+        } else {
+          triangle(front[k], bk1, bk, up);
+        }
+      }
+    }
+  return mesh;
+}
+
+// In the wall's plane, the distance from p to the outline of the nearest window of
+// facade_mesh() (its sharp edges), in window widths (the window width is 1), and whether p
+// lies inside the opening (on the recess).
+inline double facade_edge_distance(const Point& p, bool* inside = nullptr)
+{
+  const double cx = std::floor(p.x() / 2.0), cy = std::floor(p.y() / 2.5);
+  const double u = p.x() - 2.0 * (std::max(0.0, std::min(15.0, cx)) + 0.5);
+  const double v = p.y() - 2.5 * (std::max(0.0, std::min(11.0, cy)) + 0.5);
+  // The opening: the rectangle [-0.5, 0.5] x [-0.75, 0.25] and the disk of radius 0.5 at
+  // (0, 0.25) (whose lower half lies in the rectangle).
+  const double r = std::sqrt(u * u + (v - 0.25) * (v - 0.25));
+  const bool in = (std::abs(u) <= 0.5 && v >= -0.75 && v <= 0.25) || r <= 0.5;
+  if (inside) *inside = in;
+  if (!in) {
+    const double dx = std::max(0.0, std::abs(u) - 0.5), dy = std::max(0.0, std::max(-0.75 - v, v - 0.25));
+    return std::min(std::sqrt(dx * dx + dy * dy), r - 0.5);
+  }
+  // Inside: the nearest of the bottom edge, the sides (below the arch) and the arch.
+  double d = v + 0.75;
+  if (v <= 0.25) d = std::min(d, 0.5 - std::abs(u));
+  const double arch = v >= 0.25 ? 0.5 - r : std::sqrt((std::abs(u) - 0.5) * (std::abs(u) - 0.5) + (v - 0.25) * (v - 0.25));
+  return std::min(d, arch);
+}
+
 /// The catalogue of test shapes. `level` trades accuracy of the ground truth for speed.
 inline Mesh make_shape(const std::string& name)
 {
+  if (name == "facade") return facade_mesh();
   if (name == "sphere") return radial_mesh(name, 6, [](const Vector&) { return 1.0; });
   if (name == "dimpled_sphere") return radial_mesh(name, 7, bump_field(120, -0.04, 0.07));
   if (name == "bumpy_sphere") return radial_mesh(name, 7, bump_field(120, 0.04, 0.07));
@@ -176,6 +294,22 @@ inline Mesh make_shape(const std::string& name)
     });
   if (name == "plane") return height_field_mesh(name, 20, [](double, double) { return 0.0; });
   throw std::invalid_argument("unknown test shape " + name);
+}
+
+// A triangle mesh file as the true surface (polygons fan-triangulated).
+inline bool load_mesh(const std::string& path, Mesh& m)
+{
+  std::vector<Point> points;
+  std::vector<std::vector<std::size_t>> polygons;
+  if (!std::ifstream(path) || !CGAL::IO::read_polygon_soup(path, points, polygons) || polygons.empty()) return false;
+  const auto slash = path.find_last_of('/');
+  m.name = path.substr(slash == std::string::npos ? 0 : slash + 1);
+  m.name = m.name.substr(0, m.name.find_last_of('.'));
+  m.vertices = points;
+  for (const auto& f : polygons)
+    for (std::size_t k = 2; k < f.size(); ++k)
+      m.faces.push_back({std::uint32_t(f[0]), std::uint32_t(f[k - 1]), std::uint32_t(f[k])});
+  return true;
 }
 
 inline double bbox_diagonal(const Mesh& m)
@@ -217,6 +351,16 @@ public:
     Vector n = CGAL::cross_product(t[1] - t[0], t[2] - t[0]);
     const double l = std::sqrt(n.squared_length());
     return {std::sqrt(CGAL::squared_distance(p, pp.first)), l > 0 ? n / l : Vector(0, 0, 1)};
+  }
+
+  /// Signed distance to the true surface (positive on the side the triangles' normals point to).
+  double signed_distance(const Point& p) const
+  {
+    const auto pp = m_tree.closest_point_and_primitive(p);
+    const Triangle& t = *pp.second;
+    const Vector n = CGAL::cross_product(t[1] - t[0], t[2] - t[0]);
+    const double d = std::sqrt(CGAL::squared_distance(p, pp.first));
+    return (p - pp.first) * n >= 0 ? d : -d;
   }
 
   struct Errors { double rms = 0, p95 = 0, max = 0; };
@@ -296,6 +440,63 @@ inline Point_list sample(const Mesh& m, std::size_t n, double sigma, std::uint64
       if (out[i].second * truth[i] < 0) out[i].second = -out[i].second;
   }
   return out;
+}
+
+/// The Stanford bunny's raw range scans (`dir`/bun.conf and the PLY files it lists, ASCII,
+/// vertices x y z first), every `stride`-th sample of each scan, registered into one point set
+/// as bun.conf says (p' = R(q)^T p + t, see ../shared/data/README.md): misregistered layers,
+/// scanner noise and outliers as a real merged scan has them. Normals: jet (18 neighbours)
+/// within each scan, oriented towards the scanner (+z in scan coordinates). Empty if a file
+/// cannot be read.
+inline Point_list bunny_range_scans(const std::string& dir, std::size_t stride = 1)
+{
+  Point_list all;
+  std::ifstream conf(dir + "/bun.conf");
+  std::string word;
+  while (conf >> word) {
+    if (word != "bmesh") { std::getline(conf, word); continue; }
+    std::string file;
+    double t[3], q[4];
+    conf >> file >> t[0] >> t[1] >> t[2] >> q[0] >> q[1] >> q[2] >> q[3];
+    std::ifstream in(dir + "/" + file);
+    std::string line;
+    std::size_t n = 0;
+    while (std::getline(in, line) && line.rfind("end_header", 0) != 0) {
+      std::istringstream ls(line);
+      std::string a, b;
+      ls >> a >> b;
+      if (a == "element" && b == "vertex") ls >> n;
+    }
+    if (!in || n == 0) return Point_list();
+    Point_list scan;
+    for (std::size_t i = 0; i < n && std::getline(in, line); ++i) {
+      if (i % stride) continue;
+      std::istringstream ls(line);
+      double x, y, z;
+      ls >> x >> y >> z;
+      scan.emplace_back(Point(x, y, z), Vector(0, 0, 1));
+    }
+    CGAL::jet_estimate_normals<CGAL::Sequential_tag>(
+        scan, 18, CGAL::parameters::point_map(CGAL::First_of_pair_property_map<Point_with_normal>())
+                      .normal_map(CGAL::Second_of_pair_property_map<Point_with_normal>()));
+    // R(q) of the unit quaternion (x, y, z, w) = q, applied transposed.
+    const double x = q[0], y = q[1], z = q[2], w = q[3];
+    const double R[3][3] = {{1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)},
+                            {2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)},
+                            {2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)}};
+    auto apply = [&](double a, double b, double c, double* o) {
+      for (int r = 0; r < 3; ++r) o[r] = R[0][r] * a + R[1][r] * b + R[2][r] * c;
+    };
+    for (auto& pn : scan) {
+      Vector nn = pn.second;
+      if (nn.z() < 0) nn = -nn;
+      double P[3], Nn[3];
+      apply(pn.first.x(), pn.first.y(), pn.first.z(), P);
+      apply(nn.x(), nn.y(), nn.z(), Nn);
+      all.emplace_back(Point(P[0] + t[0], P[1] + t[1], P[2] + t[2]), Vector(Nn[0], Nn[1], Nn[2]));
+    }
+  }
+  return all;
 }
 
 inline auto point_map() { return CGAL::First_of_pair_property_map<Point_with_normal>(); }

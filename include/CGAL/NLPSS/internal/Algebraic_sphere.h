@@ -67,6 +67,24 @@ struct Algebraic_sphere
 
   // Orthogonal projection of x onto the primitive.
   Vector3 project(const Vector3& x) const { return x - distance(x) * normal(x); }
+
+  // The signed position s of the intersection x + s d (d a unit vector) nearest to x; where
+  // the line misses the sphere, the point of the line closest to it (a continuous choice).
+  double offset_along(const Vector3& x, const Vector3& d) const
+  {
+    const Vector3 y = (x - center) / scale;
+    // s(y + u d) = a u^2 + b u + c in scaled units u = s / scale.
+    const double a = u4, b = ul.dot(d) + 2 * u4 * y.dot(d), c = u0 + ul.dot(y) + u4 * y.squaredNorm();
+    const double disc = b * b - 4 * a * c;
+    double u;
+    if (disc < 0) u = -b / (2 * a);
+    else {
+      // The root of smaller magnitude, in the form without cancellation: 2c / (-b -+ sqrt).
+      const double q = -0.5 * (b + (b >= 0 ? 1 : -1) * std::sqrt(disc));
+      u = q != 0 ? c / q : 0.0;
+    }
+    return scale * u;
+  }
 };
 
 } // namespace internal

@@ -59,14 +59,48 @@ inline double pss_weight(double d2_over_r2)
   return a2 * a2;
 }
 
-// A weighted neighbourhood in the local frame of a query point q: y_i = (p_i - q) / r.
+// A weighted neighbourhood in the local frame of a query point q: y_i = (p_i - q) / r, and
+// the normals the fit uses (the samples', unless a Fit_context says otherwise).
 struct Neighborhood
 {
   std::vector<std::uint32_t> index;
   std::vector<Vector3> y;       // local positions
   std::vector<double> d2;       // |y_i|^2
+  std::vector<Vector3> n;       // unit normals
   double radius = 0;
   unsigned flags = 0;
+};
+
+// What the fits of the calling thread see, set for a scope by a Fit_context guard: by
+// default every sample with its own normal. Leave-one-out and cross-validation change it:
+// one sample can be left out (its descriptor must not contain its own noise), and the
+// normals can be replaced by another array, itself with a few per-sample overrides (normals
+// estimated without the left-out sample, see Scale_selection.h).
+struct Fit_view
+{
+  std::uint32_t left_out = std::uint32_t(-1);
+  const std::vector<Vector3>* normals = nullptr;
+  const std::vector<std::pair<std::uint32_t, Vector3>>* normal_overrides = nullptr;
+};
+
+inline Fit_view& current_fit_view()
+{
+  thread_local Fit_view view;
+  return view;
+}
+
+struct Fit_context
+{
+  Fit_view previous;
+  explicit Fit_context(const Fit_view& v) : previous(current_fit_view()) { current_fit_view() = v; }
+  // Leave-one-out of sample i (none for std::size_t(-1)), normals unchanged.
+  explicit Fit_context(std::size_t i) : previous(current_fit_view())
+  {
+    current_fit_view().left_out = std::uint32_t(i);
+  }
+  ~Fit_context() { current_fit_view() = previous; }
+  Fit_context(const Fit_context&) = delete;
+  Fit_context& operator=(const Fit_context&) = delete;
 };
 
 /*
@@ -109,23 +143,13 @@ public:
   void set_max_iterations(int it) { m_max_iterations = it; }
   int max_iterations() const { return m_max_iterations; }
 
+  /// Leaves sample `i` out of every fit of the calling thread for the guard's lifetime.
+  using Leave_out = Fit_context;
+
   // ---- support rule --------------------------------------------------------------
   // r(x) = max(t, 1.5 d_k(x)), d_k the distance to the k-th nearest sample: continuous in x,
-  // never fewer than k neighbours, flagged SUPPORT_GROWN when r > t.
-  // Index of a sample to leave out of every fit of this thread (none by default); see
-  // Leave_out. Used by NLPSS so that a sample's descriptor does not contain its own noise.
-  static std::uint32_t& left_out()
-  {
-    thread_local std::uint32_t index = std::uint32_t(-1);
-    return index;
-  }
-  struct Leave_out
-  {
-    std::uint32_t previous;
-    explicit Leave_out(std::size_t i) : previous(left_out()) { left_out() = std::uint32_t(i); }
-    ~Leave_out() { left_out() = previous; }
-  };
-
+  // never fewer than k neighbours, flagged SUPPORT_GROWN when r > t. What the fit sees is
+  // the thread's Fit_view.
   void gather(const Vector3& q, Neighborhood& nb) const
   {
     thread_local std::vector<Neighbor> found;
@@ -150,19 +174,27 @@ public:
       nb.flags |= SUPPORT_GROWN;
       S.radius_search(q, r, found);
     }
-    const std::uint32_t skip = left_out();
+    const Fit_view& view = current_fit_view();
+    const std::uint32_t skip = view.left_out;
     if (skip != std::uint32_t(-1))
       found.erase(std::remove_if(found.begin(), found.end(), [skip](const Neighbor& a) { return a.first == skip; }), found.end());
     nb.radius = r;
     const double inv_r = 1 / r;
+    const std::vector<Vector3>& normals = view.normals ? *view.normals : S.normals();
     nb.index.resize(found.size());
     nb.y.resize(found.size());
     nb.d2.resize(found.size());
+    nb.n.resize(found.size());
     for (std::size_t i = 0; i < found.size(); ++i) {
       nb.index[i] = found[i].first;
       nb.y[i] = (S.point(found[i].first) - q) * inv_r;
       nb.d2[i] = nb.y[i].squaredNorm();
+      nb.n[i] = normals[found[i].first];
     }
+    if (view.normal_overrides)
+      for (const auto& o : *view.normal_overrides)
+        for (std::size_t i = 0; i < found.size(); ++i)
+          if (nb.index[i] == o.first) nb.n[i] = o.second;
   }
 
   // The primitive fitted at q, with its flags.
@@ -255,11 +287,11 @@ protected:
     std::size_t nearest = 0;
     for (std::size_t i = 0; i < nb.y.size(); ++i) {
       const double w = pss_weight(nb.d2[i]) + 1e-30;
-      W += w; c += w * nb.y[i]; n += w * m_samples->normal(nb.index[i]);
+      W += w; c += w * nb.y[i]; n += w * nb.n[i];
       if (nb.d2[i] < nb.d2[nearest]) nearest = i;
     }
     c /= W;
-    if (n.norm() < 1e-6 * W) n = m_samples->normal(nb.index[nearest]);
+    if (n.norm() < 1e-6 * W) n = nb.n[nearest];
     return Algebraic_sphere::plane(q, nb.radius, c, n.normalized());
   }
 

@@ -1,0 +1,201 @@
+// Copyright (c) 2026 The NLPSS package authors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef CGAL_NLPSS_SCALE_SELECTION_H
+#define CGAL_NLPSS_SCALE_SELECTION_H
+
+// The scales the data decides: a local model's scale chosen by cross-validation, and what
+// the scores say about the noise. Used by the NLPSS for its fallback (the local model where
+// no similar patch is found) and reported by `nlpss info`.
+
+#include <CGAL/PSS_sample_set_3.h>
+#include <CGAL/NLPSS/internal/Local_PSS_base.h>
+#include <CGAL/NLPSS/internal/parallel_for.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace CGAL {
+namespace NLPSS {
+
+/// \ingroup PkgNLPSSRef
+/// One candidate scale and its cross-validation score.
+struct Scale_score
+{
+  double scale = 0;   ///< the candidate scale t (absolute)
+  double cv_rms = 0;  ///< RMS of the samples' residuals to the surface fitted without them
+};
+
+/*!
+\ingroup PkgNLPSSRef
+\brief A local model's scale chosen by cross-validation, with the scores that chose it.
+
+Each of a few thousand query samples p_i (a deterministic subsample) is predicted by the
+local model fitted at every candidate scale t <em>without</em> it: the residual is the height
+of p_i above the primitive fitted at its footprint on the coarse surface, along the coarse
+normal. Its mean square is the noise variance plus the mean squared error of the model at t,
+so the minimum over t is the scale with the smallest error, and the minimum itself is the
+RMS with which the model predicts a sample (noise plus model error).
+
+Two things make the residual independent of the sample's own noise, without which the score
+prefers the smallest scales on noisy data (measured: the best-scale choice moves from 9 to 2
+average spacings on a sphere with relief at a noise of 0.5 % of the diagonal):
+- the primitive is fitted at the footprint, not at p_i: weights centred on a noisy point
+  select the neighbours on its side of the surface;
+- the fit uses normals that do not depend on p_i: normals given with the input are usually
+  estimated from neighbourhoods that contain p_i (jet or PCA fits), and they tilt towards its
+  noise. The fits of the score use PCA normals of the `pca_neighbors` nearest samples,
+  re-estimated without p_i for the samples whose neighbourhood contains it.
+*/
+struct Scale_selection
+{
+  std::vector<Scale_score> scores;  ///< every candidate, in increasing scale
+  double scale = 0;                 ///< the chosen scale (absolute)
+  double prediction_rms = 0;        ///< the score at the chosen scale
+  std::size_t queries = 0;          ///< number of query samples scored
+  bool automatic = true;            ///< false: the scale was given, only scored
+};
+
+namespace internal {
+
+// PCA normals of the k nearest samples (the sample included, as normal estimators do),
+// oriented like the samples' normals, and the same estimate without one given sample.
+class Independent_normals
+{
+public:
+  template <class ConcurrencyTag>
+  void build(const PSS_sample_set_3& S, std::size_t k)
+  {
+    m_S = &S;
+    m_k = (std::min)(k, S.size() - 1);
+    m_normals.resize(S.size());
+    m_reach.resize(S.size());
+    parallel_for<ConcurrencyTag>(S.size(), [&](std::size_t j) {
+      thread_local std::vector<Neighbor> nb;
+      S.k_nearest(S.point(j), m_k + 1, nb);
+      m_reach[j] = nb.back().second;
+      m_normals[j] = estimate(j, nb, std::uint32_t(-1));
+    });
+  }
+
+  const std::vector<Vector3>& normals() const { return m_normals; }
+
+  // The samples whose neighbourhood contains sample i, with their normals estimated without it.
+  void without(std::size_t i, std::vector<std::pair<std::uint32_t, Vector3>>& out) const
+  {
+    out.clear();
+    thread_local std::vector<Neighbor> around, nb;
+    // A sample j has i among its k nearest iff |p_i - p_j|^2 <= reach_j; the search radius
+    // covers every j whose reach is at most 4 times the reach of i.
+    m_S->radius_search(m_S->point(i), 2 * std::sqrt(m_reach[i]) + 1e-300, around);
+    for (const auto& q : around) {
+      if (q.first == i || !(q.second <= m_reach[q.first])) continue;
+      m_S->k_nearest(m_S->point(q.first), m_k + 2, nb);
+      out.emplace_back(q.first, estimate(q.first, nb, std::uint32_t(i)));
+    }
+  }
+
+private:
+  // The normal of sample j from the first k of its neighbours `nb` other than `skip`.
+  Vector3 estimate(std::size_t j, const std::vector<Neighbor>& nb, std::uint32_t skip) const
+  {
+    Vector3 c = Vector3::Zero();
+    std::size_t n = 0;
+    for (const auto& q : nb)
+      if (q.first != skip && n < m_k + 1) { c += m_S->point(q.first); ++n; }
+    c /= double(n);
+    Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+    std::size_t m = 0;
+    for (const auto& q : nb)
+      if (q.first != skip && m < n) { const Vector3 d = m_S->point(q.first) - c; C += d * d.transpose(); ++m; }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(C);
+    Vector3 v = eig.eigenvectors().col(0);
+    if (!v.allFinite() || !(v.norm() > 0.5)) return m_S->normal(j);
+    return v.dot(m_S->normal(j)) < 0 ? Vector3(-v) : v;
+  }
+
+  const PSS_sample_set_3* m_S = nullptr;
+  std::size_t m_k = 0;
+  std::vector<Vector3> m_normals;
+  std::vector<double> m_reach;  // squared distance to the k-th nearest other sample
+};
+
+// Cross-validation score of `model` at every scale of `candidates` (absolute, increasing) on
+// the query samples `queries`, whose footprints on the coarse surface are base[i] with unit
+// normals base_n[i]; the chosen scale is the minimum of the scores, refined by a parabola
+// through its neighbours in log scale. With one candidate the selection only scores it.
+template <class ConcurrencyTag, class LocalModel>
+Scale_selection select_scale(const LocalModel& model, const std::vector<double>& candidates,
+                             const std::vector<std::size_t>& queries, const std::vector<Vector3>& base,
+                             const std::vector<Vector3>& base_n, const Independent_normals& normals)
+{
+  Scale_selection sel;
+  sel.queries = queries.size();
+  sel.automatic = candidates.size() > 1;
+  const PSS_sample_set_3& S = model.samples();
+  const std::size_t T = candidates.size(), Q = queries.size();
+  std::vector<LocalModel> models;
+  for (double t : candidates) models.push_back(model.at_scale(Length::absolute(t)));
+  std::vector<double> r(T * Q, 0.0);
+  parallel_for<ConcurrencyTag>(Q, [&](std::size_t a) {
+    const std::size_t i = queries[a];
+    thread_local std::vector<std::pair<std::uint32_t, Vector3>> overrides;
+    normals.without(i, overrides);
+    Fit_view view;
+    view.left_out = std::uint32_t(i);
+    view.normals = &normals.normals();
+    view.normal_overrides = &overrides;
+    Fit_context guard(view);
+    const double height = (S.point(i) - base[a]).dot(base_n[a]);
+    for (std::size_t k = 0; k < T; ++k) {
+      unsigned flags = 0;
+      const Algebraic_sphere s = models[k].primitive(base[a], flags);
+      const double res = height - s.offset_along(base[a], base_n[a]);
+      r[k * Q + a] = std::isfinite(res) ? res : 0.0;
+    }
+  });
+  // Winsorised mean squares: residuals beyond 5 robust standard deviations (outliers, samples
+  // across a sharp edge from their footprint) count as that bound.
+  std::vector<double> a(Q);
+  for (std::size_t k = 0; k < T; ++k) {
+    for (std::size_t q = 0; q < Q; ++q) a[q] = std::abs(r[k * Q + q]);
+    std::nth_element(a.begin(), a.begin() + Q / 2, a.end());
+    const double c = 5 * 1.4826 * a[Q / 2];
+    double s = 0;
+    for (std::size_t q = 0; q < Q; ++q) { const double x = (std::min)(std::abs(r[k * Q + q]), c); s += x * x; }
+    sel.scores.push_back({candidates[k], std::sqrt(s / double(Q))});
+  }
+  std::size_t best = 0;
+  for (std::size_t k = 1; k < T; ++k)
+    if (sel.scores[k].cv_rms < sel.scores[best].cv_rms) best = k;
+  sel.scale = candidates[best];
+  sel.prediction_rms = sel.scores[best].cv_rms;
+  if (best > 0 && best + 1 < T) {
+    // Vertex of the parabola through the three mean squares around the minimum, in log t.
+    const double x0 = std::log(candidates[best - 1]), x1 = std::log(candidates[best]), x2 = std::log(candidates[best + 1]);
+    const double y0 = std::pow(sel.scores[best - 1].cv_rms, 2), y1 = std::pow(sel.scores[best].cv_rms, 2),
+                 y2 = std::pow(sel.scores[best + 1].cv_rms, 2);
+    const double d = (x0 - x1) * (x0 - x2) * (x1 - x2);
+    const double A = (x2 * (y1 - y0) + x1 * (y0 - y2) + x0 * (y2 - y1)) / d;
+    const double B = (x2 * x2 * (y0 - y1) + x1 * x1 * (y2 - y0) + x0 * x0 * (y1 - y2)) / d;
+    if (A > 0) sel.scale = std::exp((std::max)(x0, (std::min)(x2, -B / (2 * A))));
+  }
+  return sel;
+}
+
+// A deterministic subsample of about `count` sample indices (every stride-th sample).
+inline std::vector<std::size_t> query_samples(std::size_t N, std::size_t count)
+{
+  std::vector<std::size_t> q;
+  const std::size_t stride = (std::max<std::size_t>)(1, N / (std::max<std::size_t>)(1, count));
+  for (std::size_t i = stride / 2; i < N; i += stride) q.push_back(i);
+  return q;
+}
+
+} // namespace internal
+} // namespace NLPSS
+} // namespace CGAL
+
+#endif
