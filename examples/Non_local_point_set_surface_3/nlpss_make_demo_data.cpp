@@ -16,6 +16,8 @@
 //       percent of the bbox diagonal, one line per file.
 //   nlpss_make_demo_data bad DIR
 //       the malformed inputs of the driver's tests (see test_cli.cmake).
+//   nlpss_make_demo_data crop IN.ply OUT.ply --box X0,Y0,Z0,X1,Y1,Z1
+//       the samples of IN inside the box, with all their properties (close-up renderings).
 #include "nlpss_test_shapes.h"
 
 #include <CGAL/Point_set_3.h>
@@ -24,7 +26,9 @@
 #include <CGAL/boost/graph/IO/polygon_mesh_io.h>
 #include <CGAL/IO/polygon_soup_io.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <sstream>
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -41,7 +45,8 @@ int usage()
   std::cerr << "usage: nlpss_make_demo_data sample OUT.ply [--shape S] [--n N] [--sigma PERCENT] [--seed S] [--no-normals] [--ascii]\n"
                "       nlpss_make_demo_data truth OUT.off [--shape S]\n"
                "       nlpss_make_demo_data distance FILE... [--shape S]\n"
-               "       nlpss_make_demo_data bad DIR\n";
+               "       nlpss_make_demo_data bad DIR\n"
+               "       nlpss_make_demo_data crop IN.ply OUT.ply --box X0,Y0,Z0,X1,Y1,Z1\n";
   return 2;
 }
 
@@ -169,6 +174,7 @@ int main(int argc, char** argv)
   double sigma_percent = 0.5;
   std::uint64_t seed = 1;
   bool normals = true, ascii = false;
+  std::vector<double> box;
   try {
     for (int i = 2; i < argc; ++i) {
       const std::string a = argv[i];
@@ -179,11 +185,33 @@ int main(int argc, char** argv)
       else if (a == "--seed") seed = std::stoull(next());
       else if (a == "--no-normals") normals = false;
       else if (a == "--ascii") ascii = true;
+      else if (a == "--box") {
+        std::stringstream in(next());
+        std::string x;
+        while (std::getline(in, x, ',')) box.push_back(std::stod(x));
+        if (box.size() != 6) throw std::runtime_error("--box needs 6 numbers X0,Y0,Z0,X1,Y1,Z1");
+      }
       else if (!a.empty() && a[0] == '-') throw std::runtime_error("unknown option " + a);
       else files.push_back(a);
     }
     if (files.empty()) return usage();
     if (cmd == "bad") { write_bad_inputs(files[0]); return 0; }
+    if (cmd == "crop") {
+      if (files.size() != 2 || box.empty()) return usage();
+      Point_set ps;
+      if (!CGAL::IO::read_point_set(files[0], ps)) throw std::runtime_error("cannot read " + files[0]);
+      auto outside = [&](Point_set::Index i) {
+        const Point& p = ps.point(i);
+        return !(p.x() >= box[0] && p.y() >= box[1] && p.z() >= box[2] && p.x() <= box[3] && p.y() <= box[4] && p.z() <= box[5]);
+      };
+      ps.remove(std::partition(ps.begin(), ps.end(), [&](Point_set::Index i) { return !outside(i); }), ps.end());
+      ps.collect_garbage();
+      std::ofstream os(files[1], std::ios::binary);
+      CGAL::IO::set_mode(os, CGAL::IO::BINARY);
+      if (!CGAL::IO::write_PLY(os, ps)) return 1;
+      std::cerr << "nlpss_make_demo_data: " << ps.size() << " samples in the box -> " << files[1] << "\n";
+      return 0;
+    }
     const Mesh mesh = make_shape(shape);
     const double diag = bbox_diagonal(mesh);
     if (cmd == "truth") {
