@@ -53,7 +53,9 @@ normal, all samples at one point, or all samples on one line.
 class PSS_sample_set_3
 {
 public:
+  /// Positions and normals (`Eigen::Vector3d`).
   using Vector3 = NLPSS::Vector3;
+  /// A search result: sample index and squared distance.
   using Neighbor = NLPSS::Neighbor;
 
   /// The smallest accepted point set: the support rule of the models needs 8 neighbours.
@@ -97,18 +99,24 @@ public:
   PSS_sample_set_3(const PSS_sample_set_3&) = delete;
   PSS_sample_set_3& operator=(const PSS_sample_set_3&) = delete;
 
+  /// The number of samples.
   std::size_t size() const { return m_points.size(); }
+  /// The position of sample `i`.
   const Vector3& point(std::size_t i) const { return m_points[i]; }
   /// The unit normal of sample `i`.
   const Vector3& normal(std::size_t i) const { return m_normals[i]; }
+  /// All positions, in the order of the input.
   const std::vector<Vector3>& points() const { return m_points; }
+  /// All unit normals, in the order of the input.
   const std::vector<Vector3>& normals() const { return m_normals; }
 
   /// The average spacing `s` (see the class documentation), the unit of all scales.
   double average_spacing() const { return m_spacing; }
   /// Length of the diagonal of the axis-aligned bounding box.
   double bbox_diagonal() const { return (m_max - m_min).norm(); }
+  /// The minimum corner of the axis-aligned bounding box.
   const Vector3& bbox_min() const { return m_min; }
+  /// The maximum corner of the axis-aligned bounding box.
   const Vector3& bbox_max() const { return m_max; }
   /// Centroid of the samples.
   const Vector3& centroid() const { return m_centroid; }

@@ -90,13 +90,21 @@ template <class Surface>
 class Point_set_surface_implicit_function_3
 {
 public:
+  /// The wrapped surface type.
   using Surface_type = Surface;
+  /// The kernel of the surface.
   using Geom_traits = typename Surface::Geom_traits;
+  /// Number type of the function values.
   using FT = typename Geom_traits::FT;
+  /// Point type (as in `Poisson_reconstruction_function`).
   using Point = typename Geom_traits::Point_3;
+  /// Same as `Point`.
   using Point_3 = Point;
+  /// Vector type.
   using Vector = typename Geom_traits::Vector_3;
+  /// Sphere type of `bounding_sphere()`.
   using Sphere = typename Geom_traits::Sphere_3;
+  /// Double precision vector of the computations (`Eigen::Vector3d`).
   using Vector3 = NLPSS::Vector3;
 
   /// Where a point lies with respect to the data (see the class documentation).
@@ -105,6 +113,7 @@ public:
   /*!
   Wraps `surface` (copied; the copy shares the samples). Computes the inner point eagerly
   (a few hundred evaluations of the surface).
+  \param surface the surface whose zero set is meshed.
   \param data_radius_factor `c`: the surface's own function is used up to `c t0` from the
   nearest sample; must be positive.
   \throws NLPSS::Invalid_parameter if `c` is not positive.
@@ -132,6 +141,7 @@ public:
     const Vector3 g = gradient(to_vector3(p));
     return Vector(g.x(), g.y(), g.z());
   }
+  /// Gradient of f at x (Eigen vectors).
   Vector3 gradient(const Vector3& x) const
   {
     const double h = 1e-3 * m->t0;
@@ -152,6 +162,7 @@ public:
     const Vector3 n = unit_normal(to_vector3(p));
     return Vector(n.x(), n.y(), n.z());
   }
+  /// The unit outward normal at x (Eigen vectors), as `normal()`.
   Vector3 unit_normal(const Vector3& x) const
   {
     const Vector3 g = gradient(x);
@@ -188,7 +199,9 @@ public:
   double inner_value() const { return m->inner_value; }
 
   // ---- access -------------------------------------------------------------------------
+  /// The wrapped surface (the function's copy).
   const Surface& surface() const { return m->surface; }
+  /// The samples of the surface.
   const PSS_sample_set_3& samples() const { return m->samples(); }
   /// The reference scale t0.
   double t0() const { return m->t0; }
@@ -198,16 +211,21 @@ public:
   double closing_distance() const { return m->closing; }
   /// Distance from x to the nearest sample.
   double distance_to_data(const Vector3& x) const { return std::sqrt(m->samples().nearest(x).second); }
+  /// Distance from p to the nearest sample.
   double distance_to_data(const Point& p) const { return distance_to_data(to_vector3(p)); }
+  /// Which of the three definitions of f applies at p.
   Region region(const Point& p) const { return m->region(to_vector3(p)); }
   /// The far field g(x) alone.
   double far_field(const Vector3& x) const { return m->far_field(x); }
   /// Number of calls of `operator()` / `value()` so far, over all copies and threads.
   std::size_t number_of_evaluations() const { return m->evaluations.load(std::memory_order_relaxed); }
+  /// Sets the count of `number_of_evaluations()` to 0.
   void reset_number_of_evaluations() const { m->evaluations.store(0, std::memory_order_relaxed); }
 
+  /// Conversion of a point to double precision.
   static Vector3 to_vector3(const Point& p)
   { return Vector3(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())); }
+  /// Conversion of a double precision vector to a point.
   static Point to_point(const Vector3& v) { return Point(FT(v.x()), FT(v.y()), FT(v.z())); }
 
 private:

@@ -62,10 +62,17 @@ using Mesh_topology = internal::Mesh_topology;
 /// What a reconstruction did (pass a pointer with `NLPSS::parameters::report()`).
 struct Reconstruction_report
 {
+  /// Whether a non-empty mesh was written.
   bool success = false;
+  /// Whether the callback stopped the run.
   bool cancelled = false;
+  /// The mesher that ran.
   Mesher mesher = Mesher::surface_mesher;
+  /// The number of vertices of the output.
   std::size_t number_of_vertices = 0, number_of_faces = 0;
+  /// \var number_of_faces
+  /// The number of faces of the output.
+
   /// Faces removed by the open-surface rule (centroid farther than `trim_distance` from every sample).
   std::size_t removed_faces = 0;
   /// Whether the output has no border.
@@ -74,9 +81,30 @@ struct Reconstruction_report
   bool reoriented = false;
   /// Calls of the implicit function during meshing (the oracle calls).
   std::size_t evaluations = 0;
+  /// The average spacing s of the samples.
   double spacing = 0, t0 = 0, trim_distance = 0;
+  /// \var t0
+  /// The reference scale t0 of the surface.
+  /// \var trim_distance
+  /// The distance of the open-surface rule, `max(trim_factor t0, 2 s)` (0: not applied).
+
+  /// The minimum facet angle, degrees.
   double angle_bound = 0, radius_bound = 0, distance_bound = 0, error_bound = 0;
+  /// \var radius_bound
+  /// The radius bound of the surface Delaunay balls, absolute.
+  /// \var distance_bound
+  /// The facet-centre to surface distance bound, absolute.
+  /// \var error_bound
+  /// The bisection tolerance of the oracle, absolute.
+
+  /// Seconds spent building the surface (`nlpss_surface_reconstruction_delaunay()` only).
   double build_seconds = 0, mesh_seconds = 0, normal_seconds = 0;
+  /// \var mesh_seconds
+  /// Seconds spent meshing.
+  /// \var normal_seconds
+  /// Seconds spent computing the vertex normals.
+
+  /// What happened, in words: the reason of a failure, or the faces removed from an open surface.
   std::string message;
 };
 

@@ -20,26 +20,36 @@ rule, the projection loop and the kernel-typed interface; a new model only provi
 class LocalPointSetSurface_3
 {
 public:
+  /// the kernel (only `FT`, `Point_3` and `Vector_3` are used).
   typedef unspecified_type Geom_traits;
+  /// the number type of the kernel.
   typedef Geom_traits::FT FT;
+  /// the point type of the kernel.
   typedef Geom_traits::Point_3 Point_3;
   /// the type of the leave-one-out guard: while alive, the given sample is ignored by this thread's fits.
+  /// Constructed from a sample index (`std::size_t(-1)`: none).
   typedef unspecified_type Leave_out;
 
   /// the surface at scale `t` (absolute, or in average spacings) over shared samples.
   LocalPointSetSurface_3(std::shared_ptr<const CGAL::PSS_sample_set_3> samples, CGAL::NLPSS::Length t);
 
+  /// the samples the surface is defined over.
   const CGAL::PSS_sample_set_3& samples() const;
+  /// the shared pointer to the samples.
   std::shared_ptr<const CGAL::PSS_sample_set_3> sample_set() const;
   /// the scale t, absolute.
   double scale() const;
+  /// the same model at scale `t`, sharing the samples (the NLPSS fallback uses it).
+  LocalPointSetSurface_3 at_scale(CGAL::NLPSS::Length t) const;
   /// f(x) and the unit primitive normal at x.
   CGAL::NLPSS::PSS_evaluation evaluate(const CGAL::NLPSS::Vector3& x) const;
   /// the MLS projection of x, with its normal, iteration count and flags.
   CGAL::NLPSS::PSS_projection project(const CGAL::NLPSS::Vector3& x) const;
-  /// the local primitive fitted at q (used for patches relative to the coarse surface).
+  /// the local primitive fitted at q (used for patches relative to the coarse surface and
+  /// by the cross-validation of `CGAL::NLPSS::Scale_selection`).
   CGAL::NLPSS::internal::Algebraic_sphere primitive(const CGAL::NLPSS::Vector3& q, unsigned& flags) const;
   /// the implicit function, as CGAL's `ImplicitFunction` expects it.
   FT operator()(const Point_3& p) const;
+  /// the MLS projection of p, on kernel points.
   Point_3 project(const Point_3& p) const;
 };

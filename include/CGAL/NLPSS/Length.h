@@ -17,10 +17,14 @@ samples (see `CGAL::PSS_sample_set_3`). `Length::spacings(15)` is "t = 15 s".
 */
 struct Length
 {
+  /// The length, in average spacings or in absolute units (see `in_spacing_units`).
   double value = 0;
+  /// Whether `value` is a multiple of the average spacing (true) or absolute (false).
   bool in_spacing_units = true;
 
+  /// `v` average spacings.
   static Length spacings(double v) { return Length{v, true}; }
+  /// The absolute length `v`.
   static Length absolute(double v) { return Length{v, false}; }
 
   /// The absolute length for the average spacing `s`.

@@ -16,6 +16,7 @@ namespace NLPSS {
 class Invalid_point_set : public std::invalid_argument
 {
 public:
+  /// `what` says why; the message is `"NLPSS: invalid point set: " + what`.
   explicit Invalid_point_set(const std::string& what)
     : std::invalid_argument("NLPSS: invalid point set: " + what) {}
 };
@@ -25,6 +26,7 @@ public:
 class Invalid_parameter : public std::invalid_argument
 {
 public:
+  /// `what` says which parameter and why; the message is `"NLPSS: invalid parameter: " + what`.
   explicit Invalid_parameter(const std::string& what)
     : std::invalid_argument("NLPSS: invalid parameter: " + what) {}
 };

@@ -32,8 +32,11 @@ enum PSS_flag : unsigned {
 /// negative inside) and the unit primitive normal at x.
 struct PSS_evaluation
 {
+  /// f(x).
   double value = 0;
+  /// The unit normal of the primitive at x.
   Vector3 normal = Vector3::UnitZ();
+  /// `PSS_flag` bits.
   unsigned flags = 0;
 };
 
@@ -41,10 +44,15 @@ struct PSS_evaluation
 /// Result of the projection of a point onto a point set surface.
 struct PSS_projection
 {
+  /// The projected point.
   Vector3 point = Vector3::Zero();
+  /// The unit surface normal there.
   Vector3 normal = Vector3::UnitZ();
+  /// The number of iterations made.
   int iterations = 0;
+  /// `PSS_flag` bits, of all iterations.
   unsigned flags = 0;
+  /// Whether the projection converged (`NOT_CONVERGED` is not set).
   bool converged() const { return (flags & NOT_CONVERGED) == 0; }
 };
 
