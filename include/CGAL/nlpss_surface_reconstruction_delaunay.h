@@ -527,8 +527,11 @@ faster meshing, the same accuracy at that size; see the user manual).
 
 \tparam PointRange a model of `ConstRange`.
 \tparam PolygonMesh a model of `MutableFaceGraph` (tested: `Surface_mesh`, `Polyhedron_3`).
+\param points the oriented samples.
+\param out the output mesh; the reconstruction is added to it.
 \param np `point_map`, `normal_map` (required), `geom_traits`, `callback`, and the named
 parameters of `point_set_surface_reconstruction_delaunay()`.
+\param nlpss_parameters the parameters of the non-local point set surface.
 \return false if the construction or the meshing failed or was cancelled.
 \throws NLPSS::Invalid_point_set, NLPSS::Invalid_parameter on invalid input.
 */
