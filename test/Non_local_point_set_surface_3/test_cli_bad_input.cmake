@@ -6,7 +6,7 @@
 # Each file is copied into WORK and given to `nlpss smooth` (and `nlpss info`): invalid input
 # exits 1 with one line naming the problem, writes no output and leaves the input unchanged;
 # degenerate but valid input exits 0 and writes the output. The table of what each case gets:
-# doc/Non_local_point_set_surface_3/bad_input.md.
+# the user manual, section "Bad Input" (doc/Non_local_point_set_surface_3/Non_local_point_set_surface_3.txt).
 cmake_minimum_required(VERSION 3.16)
 foreach(v NLPSS CATALOGUE WORK)
   if(NOT DEFINED ${v})

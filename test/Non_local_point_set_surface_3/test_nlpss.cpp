@@ -353,7 +353,7 @@ TEST_P(NLPSS_accuracy, AgainstBestLocalAPSS)
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, NLPSS_accuracy,
-                         // Guards a few percent above the measured ratios (0.92, 0.97, 1.18; see doc/.../nlpss.md).
+                         // Guards a few percent above the measured ratios (0.92, 0.97, 1.18; user manual, Parameter Study).
                          ::testing::Values(Accuracy_case{"dimpled_sphere", 20000, 0.005, 0.97},
                                            Accuracy_case{"ridged_torus", 20000, 0.005, 1.02},
                                            Accuracy_case{"bumpy_sphere", 20000, 0.01, 1.25}));
@@ -369,7 +369,7 @@ TEST(NLPSS, SmoothBlobBoilsDownToLocalModel)
   CGAL::project_onto_point_set_surface<CGAL::Parallel_tag>(a, s.coarse_surface(), np());
   const double apss = gt.errors(a).rms, nl = gt.errors(as_points(pts, filtered(s))).rms;
   std::printf("blob: APSS at t0 %.5g, NLPSS %.5g (%.3fx)\n", apss, nl, nl / apss);
-  // The target is 1.02 x; measured 1.11 x with the defaults (see doc/.../study.md:
+  // The target is 1.02 x; measured 1.11 x with the defaults (user manual, Parameter Study:
   // where every patch is similar the non-local mean averages displacements over the whole
   // surface). This guards the measured level.
   EXPECT_LT(nl, 1.18 * apss);

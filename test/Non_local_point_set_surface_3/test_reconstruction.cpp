@@ -355,7 +355,7 @@ TEST(Reconstruction, ReliefNlpssAgainstApssBestScale)
   EXPECT_LE(e.rms, 1.3 * best_apss);
 
   // The interpolated evaluation (fast meshing): same guard against APSS; measured 1.04-1.2 x
-  // the exact evaluation's mesh RMS (reconstruction manual), guarded at 1.3 x.
+  // the exact evaluation's mesh RMS (user manual, "Fast Evaluation for Meshing"), guarded at 1.3 x.
   CGAL::NLPSS::Parameters fast;
   fast.evaluation = CGAL::NLPSS::Evaluation::interpolated;
   SM mesh_fast;

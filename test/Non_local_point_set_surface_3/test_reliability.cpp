@@ -6,7 +6,8 @@
 //  - the bad-input catalogue data/bad_input/ read with CGAL::IO::read_points: a clean rejection
 //    (the reader fails, or PSS_sample_set_3 throws Invalid_point_set with a clear message) or a
 //    correct result (relative tolerances at 1e12 and 1e-12); the table of what each file gets
-//    is doc/Non_local_point_set_surface_3/bad_input.md;
+//    is the user manual, section "Bad Input"
+//    (doc/Non_local_point_set_surface_3/Non_local_point_set_surface_3.txt);
 //  - no sample moved farther than t0 by filtering (max(1, |beta|) t0 by enhancement), on every
 //    test shape with outliers and on the merged bunny range scans;
 //  - filtering, enhancement and outlier scores bit-identical across runs and across 1 and 2

@@ -4,7 +4,8 @@
 #
 # Regenerates the bad-input catalogue (the files of this directory are committed; this script
 # documents how they were made and is deterministic). What each file gets from the library and
-# from the driver: doc/Non_local_point_set_surface_3/bad_input.md.
+# from the driver: the user manual, section "Bad Input"
+# (doc/Non_local_point_set_surface_3/Non_local_point_set_surface_3.txt).
 #   python3 make_catalogue.py [DIR]
 import math
 import os
