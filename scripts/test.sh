@@ -20,7 +20,7 @@ for a in "$@"; do
   esac
 done
 
-PKGS="cmake g++ make libcgal-dev libeigen3-dev libtbb-dev libboost-dev libnanoflann-dev libgtest-dev libbenchmark-dev ccache"
+PKGS="cmake g++ make libcgal-dev libeigen3-dev libtbb-dev libboost-dev libnanoflann-dev libgtest-dev libbenchmark-dev ccache doxygen"
 [ "$FUZZ" = 1 ] && PKGS="$PKGS clang-14 libclang-rt-14-dev"
 missing=()
 for p in $PKGS; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
