@@ -30,7 +30,7 @@ nlpss_test(test_nlpss test_nlpss.cpp)
 nlpss_test(test_reconstruction test_reconstruction.cpp)
 
 # Reliability (issue 8): the bad-input catalogue data/bad_input/ (user manual, "Bad Input"), the
-# 2 t0 bound with outliers, determinism across runs and threads; the driver on the catalogue.
+# t0 bound with outliers, determinism across runs and threads; the driver on the catalogue.
 nlpss_test(test_reliability test_reliability.cpp LABELS core)
 target_compile_definitions(test_reliability PRIVATE NLPSS_BAD_INPUT_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/bad_input")
 if(TARGET nlpss)
