@@ -27,10 +27,13 @@ public:
 };
 
 /// \ingroup PkgNLPSSRef
-/// The sums of the non-local mean (eq. 5): sum w, sum w m, sum w^2.
+/// The sums of the non-local mean of eq.\ (5): sum w, sum w m and sum w^2.
 struct Weighted_sum
 {
-  double weight = 0, weighted = 0, weight2 = 0;
+  double weight = 0;    ///< sum w
+  double weighted = 0;  ///< sum w m
+  double weight2 = 0;   ///< sum w^2
+  /// Adds the value `m` with the weight `w`.
   void add(double w, double m) { weight += w; weighted += w * m; weight2 += w * w; }
   /// The weighted mean (0 without weight).
   double mean() const { return weight > 0 ? weighted / weight : 0.0; }
@@ -47,11 +50,11 @@ struct NLPSS_evaluation
   Vector3 base_point = Vector3::Zero(); ///< Pi^t0(x)
   Vector3 base_normal = Vector3::UnitZ(); ///< n^t0 at Pi^t0(x)
   double coarse_value = 0;     ///< f^t0(x) = <x - Pi^t0(x), n^t0>
-  double displacement = 0;     ///< m_NL(x), eq. (5): the non-local mean alone
+  double displacement = 0;     ///< m_NL(x) of eq.\ (5): the non-local mean alone
   /// lambda = W / (W + alpha M): the share of the non-local term, W the sum of the similarity
   /// weights, M the kernel mass of the fallback (the local model at the fallback scale).
   double confidence = 1;
-  unsigned flags = 0;
+  unsigned flags = 0;          ///< `NLPSS::PSS_flag` bits of the coarse projection
 };
 
 } // namespace NLPSS
@@ -98,13 +101,13 @@ template <class GeomTraits, class LocalModel = APSS_surface_3<GeomTraits>,
 class Non_local_point_set_surface_3
 {
 public:
-  using Geom_traits = GeomTraits;
-  using FT = typename GeomTraits::FT;
-  using Point_3 = typename GeomTraits::Point_3;
-  using Vector_3 = typename GeomTraits::Vector_3;
-  using Local_model = LocalModel;
-  using Vector3 = NLPSS::Vector3;
-  using Callback = NLPSS::internal::Callback;
+  using Geom_traits = GeomTraits;                      ///< the kernel
+  using FT = typename GeomTraits::FT;                  ///< its number type
+  using Point_3 = typename GeomTraits::Point_3;        ///< its point type
+  using Vector_3 = typename GeomTraits::Vector_3;      ///< its vector type
+  using Local_model = LocalModel;                      ///< the local model of S_t0, S_t1 and the fallback
+  using Vector3 = NLPSS::Vector3;                      ///< the double-precision vector of the computations
+  using Callback = NLPSS::internal::Callback;          ///< progress in [0, 1]; returning false cancels
 
   /*!
   Builds the operator over shared samples: projects every sample onto S_t0 and computes its
@@ -130,16 +133,25 @@ public:
   {}
 
   // ---- access ---------------------------------------------------------------------
+  /// The samples.
   const PSS_sample_set_3& samples() const { return *m->samples; }
+  /// The samples, shared.
   const std::shared_ptr<const PSS_sample_set_3>& sample_set() const { return m->samples; }
+  /// The parameters the operator was built with.
   const NLPSS::Parameters& parameters() const { return m->prm; }
+  /// The coarse surface S_t0.
   const LocalModel& coarse_surface() const { return m->coarse; }
+  /// The fine surface S_t1 of the patch values.
   const LocalModel& fine_surface() const { return m->fine; }
+  /// The coarse scale t0 (absolute).
   double t0() const { return m->coarse.scale(); }
+  /// The fine scale t1 (absolute).
   double t1() const { return m->fine.scale(); }
+  /// The patch side l (absolute).
   double patch_size() const { return m->l; }
   /// Radius around Pi^t0(x) without non-local weight (see `NLPSS::Parameters::exclusion_radius`).
   double exclusion_radius() const { return m->exclusion; }
+  /// The patch resolution n: (2n + 1)^2 values per patch.
   int patch_resolution() const { return m->n; }
   /// The similarity h in use (given, or `h_factor * sqrt(2) * estimated_patch_noise()`).
   double h() const { return m->h; }
@@ -154,8 +166,9 @@ public:
   double estimated_sample_noise() const { return m->sigma_sample; }
   /// m(p_i) of eq. (4).
   double displacement(std::size_t i) const { return m->disp[i]; }
-  /// Pi^t0(p_i) and n^t0 there.
+  /// Pi^t0(p_i), the base point of sample i.
   const Vector3& base_point(std::size_t i) const { return m->base[i]; }
+  /// n^t0 at the base point of sample i.
   const Vector3& base_normal(std::size_t i) const { return m->base_n[i]; }
   /// The descriptor of sample i (P = (2n+1)^2 values, row-major in the rotated frame).
   std::vector<float> descriptor(std::size_t i) const
@@ -246,8 +259,8 @@ public:
   /// The share lambda of the non-local term in the result at sample i (1 - lambda is the
   /// fallback's).
   double confidence(std::size_t i) const { return m->lambda[i]; }
-  /// f(p_i): the signed distance from p_i to the result, lambda (m(p_i) - m_NL(p_i)) +
-  /// (1 - lambda) f^t_f(p_i); the outlier score of eq. (13) is its absolute value.
+  /// f(p_i), the signed distance from p_i to the result: lambda (m(p_i) - m_NL(p_i)) +
+  /// (1 - lambda) f^t_f(p_i). The outlier score of eq.\ (13) is its absolute value.
   double value_at_sample(std::size_t i) const
   { return m->lambda[i] * (m->disp[i] - m->mnl[i]) + (1 - m->lambda[i]) * m->fb_value[i]; }
 
@@ -265,8 +278,11 @@ public:
   }
 
   // ---- kernel-typed interface ---------------------------------------------------
+  /// The implicit function f(p) (see `evaluate()`), as CGAL's `ImplicitFunction` expects it.
   FT operator()(const Point_3& p) const { return FT(evaluate(to_vector3(p)).value); }
+  /// The projection of p (see `project(const Vector3&)`).
   Point_3 project(const Point_3& p) const { const Vector3 q = project(to_vector3(p)).point; return Point_3(q.x(), q.y(), q.z()); }
+  /// p in double precision.
   static Vector3 to_vector3(const Point_3& p)
   { return Vector3(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())); }
 

@@ -38,7 +38,9 @@ struct Point_set_processing_result
   std::size_t held_back_far = 0;    ///< held back: the result is farther than the bound
   std::size_t held_back_not_finite = 0;  ///< held back: the result is not finite
   double t0 = 0;                    ///< the unit of the bound (the operator's t0)
+  /// The number of samples held back, for both reasons.
   std::size_t held_back() const { return held_back_far + held_back_not_finite; }
+  /// `completed`.
   explicit operator bool() const { return completed; }
 };
 
@@ -64,7 +66,7 @@ void check_built_over(const Surface& s, const PointRange& points)
 template <class NP>
 Callback get_callback(const NP& np)
 {
-  return parameters::choose_parameter(parameters::get_parameter(np, internal_np::callback), Callback());
+  return CGAL::parameters::choose_parameter(CGAL::parameters::get_parameter(np, internal_np::callback), Callback());
 }
 
 // Writes out positions and normals for every point; shared by filtering and enhancement.
@@ -160,6 +162,8 @@ nlpss_smooth_point_set(PointRange& points, const Non_local_point_set_surface_3<G
 /*!
 \ingroup PkgNLPSSAlgorithms
 \brief Filtering with the APSS-based NLPSS built from `points` with parameters `prm`.
+\param points the samples, filtered in place.
+\param prm the parameters of the NLPSS.
 \param np `point_map`, `normal_map` (required), `callback` (progress in [0, 1], false cancels).
 \throws NLPSS::Invalid_point_set, NLPSS::Invalid_parameter on bad input.
 */

@@ -49,7 +49,7 @@ enum class Evaluation {
   /// nearest to x*, `w_j = (1 - d_j^2 / d_8^2)^2` (continuous in x). The cost of one coarse
   /// projection per evaluation, about 10 times less than `exact`; the zero set passes near
   /// the filtered samples. Less accurate: mesh RMS to the truth 1.04-1.23 x that of `exact`
-  /// on a fine relief (measured in the reconstruction manual).
+  /// on a fine relief (measured in the user manual, section "Fast Evaluation for Meshing").
   interpolated
 };
 
@@ -68,7 +68,7 @@ struct Parameters
   std::optional<Length> patch_size;
   /// Patch resolution n: patches of (2n + 1)^2 values (paper: 5 x 5, n = 2).
   int patch_resolution = 2;
-  /// Similarity h of eq. (9), absolute. Default: `h_factor` times the estimated noise of the
+  /// Similarity h of eq.\ (9), absolute. Default: `h_factor` times the estimated noise of the
   /// patch distances (see `Non_local_point_set_surface_3::estimated_patch_noise()`).
   std::optional<double> h;
   /// Multiplier of the automatic h.
@@ -82,7 +82,9 @@ struct Parameters
   /// Scale t_f of the fallback local model. Default: chosen by cross-validation
   /// (`Scale_selection`), about t1 or less on clean input and larger on noisy input.
   std::optional<Length> fallback_scale;
+  /// The rotation of the patches about the normal (eq.\ 7).
   Orientation orientation = Orientation::structure_tensor;
+  /// The value the non-local mean averages (eq.\ 5).
   Estimator estimator = Estimator::displacement;
   /// Patch values relative to the coarse surface: M(i, j) = f^t1(x_ij) - f^t0(x_ij), with
   /// f^t0 the coarse primitive fitted at Pi^t0(x). The paper's eq. (6) samples f^t1 alone
@@ -104,15 +106,19 @@ struct Parameters
   /// `second_stage_h_factor * h`. Doubles the cost. Default true: the only variant of the
   /// study that beats the best local APSS on self-similar shapes (see the user manual).
   bool two_stage = true;
+  /// The similarity of the second stage, as a multiple of h.
   double second_stage_h_factor = 0.3;
   /// Exact non-local sum over all samples (O(N) per evaluation). Default false: the indexed
   /// sum takes the `max_candidates` patches nearest in a PCA projection of the descriptors to
   /// `index_dimension` dimensions (a kd-tree), ranked by their exact distance.
   bool exact_sum = false;
+  /// Indexed sum: the number of nearest patches in the index, for the patch and its rotation
+  /// by 180 degrees.
   int max_candidates = 256;
   /// Indexed sum: size of the systematic subsample of the remaining patches (weights scaled
   /// by the inverse sampling rate, an unbiased estimate of the rest of the sum).
   int tail_samples = 4096;
+  /// Indexed sum: the dimension of the PCA projection of the descriptors that the index searches.
   int index_dimension = 8;
   /// Evaluation away from the samples (see `Evaluation`).
   Evaluation evaluation = Evaluation::exact;
