@@ -49,8 +49,8 @@ if [ $QUICK = 1 ]; then
   LOCAL="methods=nlpss,nlbest,apss,rimls,jet,twostep,pcl scales=4,6,9 jet_k=24,48 two_scales=2,4 pcl_r=4,9 nl_t0=9,15"
   WITH_PAPER="$LOCAL"
   WITH_NLBEST="$LOCAL"
-  # case list: "shape sigma [paper|nlbest] extra-keys" (paper: with the paper formulation
-  # and the NLPSS t0 sweep; nlbest: with the sweep)
+  # case list: "shape sigma [paper|nlbest|fine] extra-keys" (paper: with the paper formulation
+  # and the NLPSS t0 sweep; nlbest: with the sweep; fine: local scales from 2 s)
   CASES=("dimpled_sphere 0.5" "blob 0.5" "dimpled_sphere 0.5 density=10" "mesh:$DATA/cgal/meshes/fandisk.off 0.5")
   THREADS_SIZES=("2 10000" "2 20000" "1 10000" "2 10000 exact")
 else
@@ -71,6 +71,14 @@ else
   for s in $SHAPES; do CASES+=("$s 0.5 paper"); done
   for sigma in 1 0.25; do for s in $SHAPES; do CASES+=("$s $sigma"); done; done
   for s in dimpled_sphere bumpy_sphere ridged_torus studded_plane blob; do CASES+=("$s 0.5 density=10"); done
+  # Clean and sharp input (issue 13): noise-free and laser-scan noise levels on the relief
+  # shapes, fandisk and the facade, with the local sweeps down to t = 2 s; the facade at the
+  # other noise levels and non-uniform.
+  FANDISK="mesh:$DATA/cgal/meshes/fandisk.off"
+  for sigma in 0 0.05 0.1; do
+    for s in dimpled_sphere bumpy_sphere ridged_torus studded_plane $FANDISK facade; do CASES+=("$s $sigma fine"); done
+  done
+  CASES+=("facade 0.5 paper" "facade 1" "facade 0.25" "facade 0.5 density=10")
   # "threads N [exact]": exact = the exact sum over all samples (O(N^2)), the others indexed.
   THREADS_SIZES=("2 25000" "2 50000" "2 100000" "1 25000" "1 50000" "2 25000 exact" "2 50000 exact")
 fi
@@ -115,6 +123,7 @@ for c in "${CASES[@]}"; do
   case "${extra:-}" in
     paper*) keys="$WITH_PAPER"; extra="${extra#paper}" ;;
     nlbest*) keys="$WITH_NLBEST"; extra="${extra#nlbest}" ;;
+    fine*) keys="${LOCAL/scales=4,6,9,14/scales=2,3,4,6,9,14}"; extra="${extra#fine}" ;;
   esac
   echo "== accuracy $shape sigma=$sigma% ${extra:-} ($(date -u +%H:%M:%S))"
   rc=0
