@@ -45,7 +45,7 @@ private:
   {
     double W = 0, Spn = 0, Spp = 0; Vector3 Sp = Vector3::Zero(), Sn = Vector3::Zero();
     for (std::size_t i = 0; i < nb.y.size(); ++i) {
-      const double w = NLPSS::internal::pss_weight(nb.d2[i]);
+      const double w = NLPSS::internal::pss_weight(nb.d2[i]) * nb.m[i];
       const Vector3& y = nb.y[i];
       const Vector3& ni = nb.n[i];
       W += w; Sp += w * y; Sn += w * ni; Spn += w * y.dot(ni); Spp += w * nb.d2[i];

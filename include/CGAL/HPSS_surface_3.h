@@ -47,7 +47,7 @@ private:
       const Vector3& ni = nb.n[i];
       if (nb.d2[i] < 1e-24)  // q is on a sample: its tangent plane is the primitive
         return Algebraic_sphere::plane(q, nb.radius, nb.y[i], ni);
-      const double phi = NLPSS::internal::pss_weight(nb.d2[i]) / (nb.d2[i] * nb.d2[i]);
+      const double phi = NLPSS::internal::pss_weight(nb.d2[i]) * nb.m[i] / (nb.d2[i] * nb.d2[i]);
       W += phi; c += phi * nb.y[i].dot(ni) * ni; n += phi * ni;
     }
     if (!(W > 0) || n.norm() < 1e-6 * W) return this->fallback_plane(q, nb, flags);

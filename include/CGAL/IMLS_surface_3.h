@@ -42,7 +42,7 @@ private:
   {
     double W = 0, Spn = 0; Vector3 n = Vector3::Zero();
     for (std::size_t i = 0; i < nb.y.size(); ++i) {
-      const double w = NLPSS::internal::pss_weight(nb.d2[i]);
+      const double w = NLPSS::internal::pss_weight(nb.d2[i]) * nb.m[i];
       const Vector3& ni = nb.n[i];
       W += w; Spn += w * nb.y[i].dot(ni); n += w * ni;
     }

@@ -7,7 +7,8 @@
 #include <CGAL/NLPSS/Scale_selection.h>
 #include <CGAL/NLPSS/parameters.h>
 #include <CGAL/NLPSS/internal/parallel_for.h>
-#include <CGAL/NLPSS/internal/Descriptor_index.h>
+#include <CGAL/NLPSS/internal/Non_local_sum.h>
+#include <CGAL/NLPSS/internal/Patch_descriptor.h>
 
 #include <algorithm>
 #include <cmath>
@@ -24,21 +25,6 @@ class Operation_cancelled : public std::runtime_error
 {
 public:
   Operation_cancelled() : std::runtime_error("NLPSS: cancelled by the callback") {}
-};
-
-/// \ingroup PkgNLPSSRef
-/// The sums of the non-local mean of eq.\ (5): sum w, sum w m and sum w^2.
-struct Weighted_sum
-{
-  double weight = 0;    ///< sum w
-  double weighted = 0;  ///< sum w m
-  double weight2 = 0;   ///< sum w^2
-  /// Adds the value `m` with the weight `w`.
-  void add(double w, double m) { weight += w; weighted += w * m; weight2 += w * w; }
-  /// The weighted mean (0 without weight).
-  double mean() const { return weight > 0 ? weighted / weight : 0.0; }
-  /// The effective number of samples (sum w)^2 / sum w^2.
-  double effective_count() const { return weight2 > 0 ? weight * weight / weight2 : 0.0; }
 };
 
 /// \ingroup PkgNLPSSRef
@@ -85,9 +71,9 @@ input keeps the detail that the local model at a small scale keeps, and a noisy 
 local model at its best scale where nothing is similar.
 
 The descriptor and the spatial kernel are taken at x* = Pi^t0(x), so Pi_NL(x) is a
-single step and idempotent (moving along n^t0 does not change x*). The sum over the samples is
-indexed by default (`NLPSS::Parameters::exact_sum`); away from the samples m_NL(x*) can be
-interpolated from the samples' values, for fast meshing (`NLPSS::Parameters::evaluation`).
+single step and idempotent (moving along n^t0 does not change x*). How the sums run over the
+samples is `NLPSS::Parameters::sum`; away from the samples m_NL(x*) can be interpolated from
+the samples' values, for fast meshing (`NLPSS::Parameters::evaluation`).
 
 The object is immutable after construction, cheap to copy (shared state) and its const
 member functions are thread safe.
@@ -148,11 +134,11 @@ public:
   /// The fine scale t1 (absolute).
   double t1() const { return m->fine.scale(); }
   /// The patch side l (absolute).
-  double patch_size() const { return m->l; }
+  double patch_size() const { return m->patches.side(); }
   /// Radius around Pi^t0(x) without non-local weight (see `NLPSS::Parameters::exclusion_radius`).
   double exclusion_radius() const { return m->exclusion; }
   /// The patch resolution n: (2n + 1)^2 values per patch.
-  int patch_resolution() const { return m->n; }
+  int patch_resolution() const { return m->patches.resolution(); }
   /// The similarity h in use (given, or `h_factor * sqrt(2) * estimated_patch_noise()`).
   double h() const { return m->h; }
   /// The local model the result boils down to where no similar patch is found.
@@ -194,16 +180,21 @@ public:
       e.value = e.coarse_value - e.displacement;
       return e;
     }
-    thread_local std::vector<float> d;
-    std::size_t sample = std::size_t(-1);
-    {
-      // At a sample, its patch is the leave-one-out one, as in project_sample().
-      const NLPSS::Neighbor nn = m->samples->nearest(x);
-      if (nn.second == 0) sample = nn.first;
-      typename LocalModel::Leave_out guard(m->prm.leave_one_out ? sample : std::size_t(-1));
-      m->compute_descriptor(c.point, c.normal, d);
+    thread_local std::vector<float> d, q;
+    d.resize(m->P);
+    q.resize(m->P);
+    const NLPSS::Neighbor nn = m->samples->nearest(x);
+    if (nn.second == 0 && m->prm.two_stage) {
+      // At a sample, its own (leave-one-out) stage-one descriptor, as in project_sample().
+      m->sample_descriptor(m->desc2, nn.first, q.data());
+    } else {
+      {
+        typename LocalModel::Leave_out guard(*m->samples, m->prm.leave_one_out && nn.second == 0 ? std::size_t(nn.first) : std::size_t(-1));
+        m->patches.compute(c.point, c.normal, d.data(), 1);
+      }
+      m->final_descriptor(d.data(), c.point, q.data());
     }
-    const auto sum = m->non_local_sum(d.data(), c.point, sample);
+    const NLPSS::Weighted_sum sum = m->final_sum(q.data(), c.point);
     e.displacement = sum.mean();
     e.confidence = m->confidence(sum.weight, c.point);
     e.value = e.coarse_value - e.displacement;  // eq. (11)
@@ -269,8 +260,9 @@ public:
   {
     std::vector<double> w;
     std::vector<float> q(m->P);
-    m->sample_descriptor(m->desc, i, q.data());
-    m->final_weights(q.data(), m->base[i], i, w);
+    const bool two = m->prm.two_stage;
+    m->sample_descriptor(two ? m->desc2 : m->desc, i, q.data());
+    NLPSS::internal::Exact_sum(m->sum_data(two ? m->desc2 : m->desc, two ? m->inv_h2_second : m->inv_h2)).weights(q.data(), m->base[i], w);
     double s = 0;
     for (double x : w) s += x;
     for (double& x : w) x /= s;
@@ -287,137 +279,89 @@ public:
   { return Vector3(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())); }
 
 private:
+  // The operator's parts, in the order the construction computes them:
+  //   base      eq. (4): Pi^t0(p_i), n^t0, m(p_i) for every sample (the coarse surface);
+  //   patches   eq. (6)-(8): the descriptors of the samples (Patch_descriptor);
+  //   selection the fallback's scale and the noise (Scale_selection), h;
+  //   stage one eq. (9) on the descriptors: the denoised descriptors (a Non_local_sum);
+  //   stage two eq. (9), (5) on the denoised descriptors: m_NL(p_i) (another Non_local_sum);
+  //   result    eq. (10) blended with the fallback: Pi(p_i).
   struct State
   {
     std::shared_ptr<const PSS_sample_set_3> samples;
     NLPSS::Parameters prm;
     LocalModel coarse, fine, fallback;
+    NLPSS::internal::Patch_descriptor<LocalModel> patches;
     NLPSS::Scale_selection fallback_selection;
-    int n = 2, P = 25;
+    int P = 25;
     std::size_t N = 0;
-    double l = 0, step = 0, h = 0, inv_h2 = 0, sigma_patch = 0, sigma_sample = 0;
-    double alpha = 0, exclusion = 0, inv_h2_second = 0;
-    bool two_stage = false, interpolated = false;
-    std::vector<float> desc2;    // stage-one denoised descriptors (two-stage estimator)
-    // Indexed sum: row-major copies of the descriptors and their candidate indices.
-    bool indexed = false;
-    std::size_t max_candidates = 0;
-    std::vector<float> rows1, rows2;
-    NLPSS::internal::Descriptor_index index1, index2;
+    double h = 0, inv_h2 = 0, inv_h2_second = 0, sigma_patch = 0, sigma_sample = 0;
+    double alpha = 0, exclusion = 0;
+    bool interpolated = false;
     std::vector<Vector3> base, base_n;
     std::vector<unsigned> base_flags;
     std::vector<double> disp;    // m(p_i), eq. (4)
     std::vector<double> value;   // the averaged value: m(p_i) or -M_i(0,0)
+    std::vector<float> desc;     // the descriptors, P x N (structure of arrays)
+    std::vector<float> desc2;    // the stage-one denoised descriptors (two-stage estimator)
+    std::unique_ptr<NLPSS::internal::Non_local_sum> stage1, stage2;  // stage2 null with one stage
     std::vector<double> mnl;     // m_NL(p_i), the non-local mean (eq. 5)
     std::vector<double> lambda;  // its share in the result
     std::vector<double> fb_value;  // <p_i - Pi^t_f(p_i), n^t_f>
     std::vector<Vector3> result, result_n;  // the result at the samples and its normal
     std::vector<double> height;  // <result_i - Pi^t0(p_i), n^t0> (Evaluation::interpolated)
-    std::vector<float> desc;     // P x N, structure of arrays (vectorised distance loop)
-    std::vector<float> desc_norm;
 
-    static double resolve(const NLPSS::Length& L, const std::shared_ptr<const PSS_sample_set_3>& s)
-    { return L.resolve(s ? s->average_spacing() : 1); }
     static const std::shared_ptr<const PSS_sample_set_3>& checked(const std::shared_ptr<const PSS_sample_set_3>& s, const NLPSS::Parameters& p)
     {
       if (!s) throw NLPSS::Invalid_parameter("null sample set");
       p.validate(s->average_spacing());
       return s;
     }
+    static double patch_side(const NLPSS::Parameters& p, const LocalModel& fine, const LocalModel& coarse)
+    {
+      return p.patch_size ? p.patch_size->resolve(fine.samples().average_spacing()) : coarse.scale() / 3;
+    }
+    // The samples S_t0 is fitted to: the cell representatives (default cells of t0 / 4), or
+    // the samples themselves if the cells are 0 or too few representatives remain.
+    static std::shared_ptr<const PSS_sample_set_3> coarse_samples(const std::shared_ptr<const PSS_sample_set_3>& s,
+                                                                  const NLPSS::Parameters& p)
+    {
+      const double sp = s->average_spacing();
+      const double cell = p.coarse_cell ? p.coarse_cell->resolve(sp) : 0.0;
+      if (!(cell > 0)) return s;
+      try {
+        auto r = PSS_sample_set_3::cell_representatives(*s, cell);
+        if (r->size() >= 64) return r;
+      } catch (const NLPSS::Invalid_point_set&) {
+      }
+      return s;
+    }
 
     State(std::shared_ptr<const PSS_sample_set_3> s, const NLPSS::Parameters& p)
       : samples(std::move(s)), prm(p),
-        coarse(checked(samples, p), p.t0), fine(samples, p.t1), fallback(fine)
+        coarse(coarse_samples(checked(samples, p), p), NLPSS::Length::absolute(p.t0.resolve(samples->average_spacing()))),
+        fine(samples, p.t1), fallback(fine), patches(coarse, fine, p, patch_side(p, fine, coarse))
     {
       const double sp = samples->average_spacing();
-      n = p.patch_resolution;
-      P = (2 * n + 1) * (2 * n + 1);
+      P = patches.size();
       N = samples->size();
-      l = p.patch_size ? p.patch_size->resolve(sp) : coarse.scale() / 3;
-      step = l / (2 * n);
       alpha = p.alpha;
       interpolated = p.evaluation == NLPSS::Evaluation::interpolated;
-      exclusion = p.exclusion_radius ? p.exclusion_radius->resolve(sp) : fine.scale() + l / std::sqrt(2.0);
+      exclusion = p.exclusion_radius ? p.exclusion_radius->resolve(sp) : fine.scale() + patches.side() / std::sqrt(2.0);
     }
 
-    // An arbitrary but deterministic tangent frame (u, v) at normal nn.
-    static void any_frame(const Vector3& nn, Vector3& u, Vector3& v)
+    NLPSS::internal::Sum_data sum_data(const std::vector<float>& D, double ih2) const
     {
-      const Vector3 a = std::abs(nn.x()) < 0.6 ? Vector3::UnitX() : (std::abs(nn.y()) < 0.6 ? Vector3::UnitY() : Vector3::UnitZ());
-      u = nn.cross(a).normalized();
-      v = nn.cross(u);
-    }
-
-    // Patch values on the grid of step `step` spanned by (u, v) at c (eq. 6), minus the
-    // coarse primitive `q0` fitted at c when relative_to_coarse.
-    void sample_grid(const Vector3& c, const Vector3& u, const Vector3& v, const NLPSS::internal::Algebraic_sphere* q0,
-                     float* out, std::size_t stride) const
-    {
-      int k = 0;
-      for (int i = -n; i <= n; ++i)
-        for (int j = -n; j <= n; ++j, ++k) {
-          const Vector3 x = c + step * (i * u + j * v);
-          double val = fine.evaluate(x).value;  // eq. (6)
-          if (q0) val -= q0->distance(x);
-          out[std::size_t(k) * stride] = float(val);
-        }
-    }
-
-    // Descriptor at base point c with coarse normal nn, written with the given stride.
-    void compute_descriptor(const Vector3& c, const Vector3& nn, float* out, std::size_t stride) const
-    {
-      NLPSS::internal::Algebraic_sphere q0;
-      unsigned fl = 0;
-      if (prm.relative_to_coarse) q0 = coarse.primitive(c, fl);
-      const NLPSS::internal::Algebraic_sphere* q0p = prm.relative_to_coarse ? &q0 : nullptr;
-      Vector3 u, v;
-      any_frame(nn, u, v);
-      double cu = 1, cv = 0;
-      if (prm.orientation == NLPSS::Orientation::gradient) {
-        // eq. (7): Gaussian-weighted gradient of the arbitrarily oriented patch M~.
-        thread_local std::vector<float> tilde;
-        tilde.resize(P);
-        sample_grid(c, u, v, q0p, tilde.data(), 1);
-        const int w = 2 * n + 1;
-        const double s2 = double(n) * n;  // sigma_l = n grid steps (the paper's "3l" read in grid units)
-        double gu = 0, gv = 0;
-        for (int i = -n; i <= n; ++i)
-          for (int j = -n; j <= n; ++j) {
-            const double g = std::exp(-(i * i + j * j) / s2);
-            gu += i * g * tilde[(i + n) * w + (j + n)];  // axis along the ascending gradient of M~
-            gv += j * g * tilde[(i + n) * w + (j + n)];
-          }
-        cu = gu; cv = gv;
-      } else {
-        // Structure tensor of the fine normals' tangential parts (minus the gradient of the
-        // height field) over the patch, Gaussian weighted: exactly rotation equivariant, as it
-        // uses the samples, not a resampling in an arbitrary frame.
-        thread_local std::vector<NLPSS::Neighbor> nb;
-        const double R = 0.5 * l * std::sqrt(2.0);
-        samples->radius_search(c, R, nb);
-        const double inv = 1 / (0.25 * l * l);
-        double txx = 0, txy = 0, tyy = 0, gu = 0, gv = 0;
-        for (const auto& q : nb) {
-          const Vector3& ni = samples->normal(q.first);
-          Vector3 t = ni - ni.dot(nn) * nn;
-          if (q0p) t -= q0.normal(samples->point(q.first)) - q0.normal(samples->point(q.first)).dot(nn) * nn;
-          const double g = std::exp(-q.second * inv);
-          const double a = -t.dot(u), b = -t.dot(v);  // height gradient
-          txx += g * a * a; txy += g * a * b; tyy += g * b * b; gu += g * a; gv += g * b;
-        }
-        const double phi = 0.5 * std::atan2(2 * txy, txx - tyy);
-        cu = std::cos(phi); cv = std::sin(phi);
-        if (cu * gu + cv * gv < 0) { cu = -cu; cv = -cv; }
-      }
-      const double len = std::sqrt(cu * cu + cv * cv);
-      if (!(len > 1e-300)) { cu = 1; cv = 0; } else { cu /= len; cv /= len; }
-      const Vector3 e1 = cu * u + cv * v, e2 = nn.cross(e1);
-      sample_grid(c, e1, e2, q0p, out, stride);  // the rotation-normalised patch M
-    }
-    void compute_descriptor(const Vector3& c, const Vector3& nn, std::vector<float>& d) const
-    {
-      d.resize(P);
-      compute_descriptor(c, nn, d.data(), 1);
+      NLPSS::internal::Sum_data d;
+      d.inv_h2 = ih2;
+      d.values = value.data();
+      d.descriptors = &D;
+      d.N = N;
+      d.P = P;
+      d.rotations = patches.compares_rotations();
+      d.samples = samples.get();
+      d.exclusion = exclusion;
+      return d;
     }
 
     void build(const Callback& cb)
@@ -438,8 +382,8 @@ private:
             // Leave-one-out patch values: with p_i inside its own S_t1 fits, descriptors
             // similar to D_i would select samples whose displacement noise resembles p_i's
             // and the non-local mean would reproduce the noise.
-            typename LocalModel::Leave_out guard(prm.leave_one_out ? i : std::size_t(-1));
-            compute_descriptor(c.point, c.normal, &desc[i], N);
+            typename LocalModel::Leave_out guard(S, prm.leave_one_out ? i : std::size_t(-1));
+            patches.compute(c.point, c.normal, &desc[i], N);
             const int centre = P / 2;
             value[i] = prm.estimator == NLPSS::Estimator::displacement ? disp[i] : -double(desc[std::size_t(centre) * N + i]);
           },
@@ -451,11 +395,8 @@ private:
       h = prm.h ? *prm.h : prm.h_factor * std::sqrt(2.0) * sigma_patch;
       if (!(h > 0)) h = 1e-6 * S.average_spacing();  // noise-free input: only identical patches match
       inv_h2 = 1 / (h * h);
-      two_stage = prm.two_stage;
-      indexed = !prm.exact_sum;
-      max_candidates = std::size_t(prm.max_candidates);
-      if (indexed) make_index(desc, rows1, index1);
-      if (two_stage) {
+      stage1 = NLPSS::internal::make_non_local_sum(sum_data(desc, inv_h2), prm);
+      if (prm.two_stage) {
         const double h2 = prm.second_stage_h_factor * h;
         inv_h2_second = 1 / (h2 * h2);
         desc2.assign(std::size_t(P) * N, 0.f);
@@ -465,12 +406,12 @@ private:
               thread_local std::vector<float> q, out;
               q.resize(P); out.resize(P);
               sample_descriptor(desc, i, q.data());
-              denoised_descriptor(q.data(), base[i], out.data());
+              stage1->mean_descriptor(q.data(), base[i], out.data());
               for (int k = 0; k < P; ++k) desc2[std::size_t(k) * N + i] = out[k];
             },
             NLPSS::internal::sub_callback(cb, f_scale, f_two));
         if (!ok2) throw NLPSS::Operation_cancelled();
-        if (indexed) make_index(desc2, rows2, index2);
+        stage2 = NLPSS::internal::make_non_local_sum(sum_data(desc2, inv_h2_second), prm);
       }
       // The result at every sample: the non-local mean (eq. 5, 10) blended with the fallback.
       mnl.resize(N); lambda.resize(N); fb_value.resize(N); result.resize(N); result_n.resize(N);
@@ -479,8 +420,8 @@ private:
           [&](std::size_t i) {
             thread_local std::vector<float> q;
             q.resize(P);
-            sample_descriptor(desc, i, q.data());
-            const NLPSS::Weighted_sum sum = non_local_sum(q.data(), base[i], i);
+            sample_descriptor(prm.two_stage ? desc2 : desc, i, q.data());
+            const NLPSS::Weighted_sum sum = final_sum(q.data(), base[i]);
             mnl[i] = sum.mean();
             lambda[i] = confidence(sum.weight, base[i]);
             result[i] = base[i] + mnl[i] * base_n[i];  // eq. (10)
@@ -500,6 +441,19 @@ private:
         for (std::size_t i = 0; i < N; ++i) height[i] = (result[i] - base[i]).dot(base_n[i]);
       }
       if (cb && !cb(1.0)) throw NLPSS::Operation_cancelled();
+    }
+
+    // The descriptor that the final sum compares, for a point that is not a sample: its own
+    // (one stage) or its stage-one denoised descriptor.
+    void final_descriptor(const float* q, const Vector3& c, float* out) const
+    {
+      if (prm.two_stage) stage1->mean_descriptor(q, c, out);
+      else std::copy(q, q + P, out);
+    }
+    // The sums of eq. (5) for the final descriptor q at base point c.
+    NLPSS::Weighted_sum final_sum(const float* q, const Vector3& c) const
+    {
+      return (prm.two_stage ? stage2 : stage1)->sum(q, c);
     }
 
     // The fallback's scale: given, or chosen by cross-validation among 2 to 22.6 average
@@ -584,182 +538,10 @@ private:
       sigma_patch = sigma_sample * (count ? reduction / count : 1.0);
     }
 
-    // Unnormalised weights of eq. (9) of the contiguous descriptor q against the descriptor
-    // array D (P x N). Patch distances use the minimum over the 180-degree rotation when the
-    // orientation is the structure tensor's (whose sign is ambiguous).
-    void weights(const float* q, const Vector3& c, const std::vector<float>& D, double ih2, std::vector<double>& w) const
-    {
-      thread_local std::vector<float> d2, d2r;
-      d2.assign(N, 0.f);
-      const bool flip = prm.orientation == NLPSS::Orientation::structure_tensor;
-      for (int k = 0; k < P; ++k) {
-        const float a = q[k];
-        const float* col = &D[std::size_t(k) * N];
-        float* acc = d2.data();
-        for (std::size_t i = 0; i < N; ++i) { const float e = col[i] - a; acc[i] += e * e; }
-      }
-      if (flip) {
-        d2r.assign(N, 0.f);
-        for (int k = 0; k < P; ++k) {
-          const float a = q[P - 1 - k];
-          const float* col = &D[std::size_t(k) * N];
-          float* acc = d2r.data();
-          for (std::size_t i = 0; i < N; ++i) { const float e = col[i] - a; acc[i] += e * e; }
-        }
-        for (std::size_t i = 0; i < N; ++i) d2[i] = (std::min)(d2[i], d2r[i]);
-      }
-      w.resize(N);
-      const double scale = ih2 / double(P);  // eq. (8): d^2 = ||.||^2 / (2n+1)^2
-      for (std::size_t i = 0; i < N; ++i) {
-        const double e = double(d2[i]) * scale;
-        w[i] = e < 40 ? std::exp(-e) : 0.0;  // eq. (9)
-      }
-      if (exclusion > 0) {
-        thread_local std::vector<NLPSS::Neighbor> near;
-        samples->radius_search(c, exclusion, near);
-        for (const auto& p : near) w[p.first] = 0;
-      }
-    }
-
-    void make_index(const std::vector<float>& D, std::vector<float>& rows, NLPSS::internal::Descriptor_index& idx)
-    {
-      rows.resize(std::size_t(P) * N);
-      for (std::size_t i = 0; i < N; ++i)
-        for (int k = 0; k < P; ++k) rows[i * P + k] = D[std::size_t(k) * N + i];
-      idx.build(D, N, P, prm.index_dimension);
-    }
-
-    // Indexed weights: the max_candidates nearest patches in the projected space (of q and,
-    // for the structure-tensor orientation, of q rotated by 180 degrees), weighted by their
-    // exact distance. Candidates sorted by index, so sums are deterministic.
-    void sparse_weights(const float* q, const Vector3& c, const std::vector<float>& rows,
-                        const NLPSS::internal::Descriptor_index& idx, double ih2,
-                        std::vector<std::uint32_t>& cand, std::vector<double>& w) const
-    {
-      const bool flip = prm.orientation == NLPSS::Orientation::structure_tensor;
-      idx.candidates(q, max_candidates, cand);
-      if (flip) {
-        thread_local std::vector<float> qr;
-        thread_local std::vector<std::uint32_t> c2;
-        qr.assign(q, q + P);
-        std::reverse(qr.begin(), qr.end());
-        idx.candidates(qr.data(), max_candidates, c2);
-        cand.insert(cand.end(), c2.begin(), c2.end());
-      }
-      std::sort(cand.begin(), cand.end());
-      cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
-      // Plus a systematic subsample of the other patches with weights scaled by the inverse
-      // sampling rate: an unbiased estimate of the tail of the sum, which matters where
-      // thousands of patches are similar (smooth parts) and the nearest ones share the noise.
-      const std::size_t n_near = cand.size();
-      std::size_t stride = 1;
-      if (N > n_near + std::size_t(prm.tail_samples) && prm.tail_samples > 0) {
-        stride = (std::max<std::size_t>)(1, (N - n_near) / std::size_t(prm.tail_samples));
-        const std::size_t offset = std::hash<double>()(c.x() + 3 * c.y() + 7 * c.z()) % stride;
-        for (std::size_t j = offset; j < N; j += stride)
-          if (!std::binary_search(cand.begin(), cand.begin() + n_near, std::uint32_t(j))) cand.push_back(std::uint32_t(j));
-      } else if (N > n_near) {
-        cand.resize(N);
-        std::vector<char> in(N, 0);
-        for (std::size_t a = 0; a < n_near; ++a) in[cand[a]] = 1;
-        std::size_t t = n_near;
-        for (std::size_t j = 0; j < N; ++j) if (!in[j]) cand[t++] = std::uint32_t(j);
-      }
-      w.resize(cand.size());
-      const double scale = ih2 / double(P);
-      const double ex2 = exclusion * exclusion;
-      for (std::size_t a = 0; a < cand.size(); ++a) {
-        const std::uint32_t j = cand[a];
-        if (ex2 > 0 && (samples->point(j) - c).squaredNorm() < ex2) { w[a] = 0; continue; }
-        const float* r = &rows[std::size_t(j) * P];
-        float d2 = 0, d2r = 0;
-        for (int k = 0; k < P; ++k) { const float e = r[k] - q[k]; d2 += e * e; }
-        if (flip) {
-          for (int k = 0; k < P; ++k) { const float e = r[k] - q[P - 1 - k]; d2r += e * e; }
-          d2 = (std::min)(d2, d2r);
-        }
-        const double e = double(d2) * scale;
-        w[a] = e < 40 ? std::exp(-e) : 0.0;  // eq. (9)
-        if (a >= n_near) w[a] *= double(stride);
-      }
-    }
-
-    // Stage one of the two-stage estimator: the mean of the patches similar to q (the
-    // patch of x itself and those overlapping it are excluded, so the result does not
-    // contain the noise of x).
-    void denoised_descriptor(const float* q, const Vector3& c, float* out) const
-    {
-      if (indexed) {
-        thread_local std::vector<std::uint32_t> cand;
-        thread_local std::vector<double> ws;
-        sparse_weights(q, c, rows1, index1, inv_h2, cand, ws);
-        double sw = 0;
-        thread_local std::vector<double> acc;
-        acc.assign(P, 0.0);
-        for (std::size_t a = 0; a < cand.size(); ++a) {
-          if (ws[a] == 0) continue;
-          sw += ws[a];
-          const float* r = &rows1[std::size_t(cand[a]) * P];
-          for (int k = 0; k < P; ++k) acc[k] += ws[a] * r[k];
-        }
-        for (int k = 0; k < P; ++k) out[k] = sw > 0 ? float(acc[k] / sw) : q[k];
-        return;
-      }
-      thread_local std::vector<double> w;
-      weights(q, c, desc, inv_h2, w);
-      double sw = 0;
-      for (std::size_t i = 0; i < N; ++i) sw += w[i];
-      for (int k = 0; k < P; ++k) {
-        if (!(sw > 0)) { out[k] = q[k]; continue; }
-        const float* col = &desc[std::size_t(k) * N];
-        double acc = 0;
-        for (std::size_t i = 0; i < N; ++i) acc += w[i] * col[i];
-        out[k] = float(acc / sw);
-      }
-    }
-
     // The descriptor of sample i, contiguous.
     void sample_descriptor(const std::vector<float>& D, std::size_t i, float* out) const
     {
       for (int k = 0; k < P; ++k) out[k] = D[std::size_t(k) * N + i];
-    }
-
-    // All weights w~(x, p_j) of the final stage, for the contiguous descriptor q at c.
-    void final_weights(const float* q, const Vector3& c, std::size_t sample, std::vector<double>& w) const
-    {
-      if (!two_stage) { weights(q, c, desc, inv_h2, w); return; }
-      thread_local std::vector<float> q2;
-      q2.resize(P);
-      if (sample != std::size_t(-1)) sample_descriptor(desc2, sample, q2.data());
-      else denoised_descriptor(q, c, q2.data());
-      weights(q2.data(), c, desc2, inv_h2_second, w);
-    }
-
-    // The sums of eq. (5) at base point c with the contiguous descriptor q (the descriptor of
-    // `sample` if it is one).
-    NLPSS::Weighted_sum non_local_sum(const float* q, const Vector3& c, std::size_t sample) const
-    {
-      NLPSS::Weighted_sum sum;
-      if (indexed) {
-        thread_local std::vector<float> q2;
-        const float* qq = q;
-        if (two_stage) {
-          q2.resize(P);
-          if (sample != std::size_t(-1)) sample_descriptor(desc2, sample, q2.data());
-          else denoised_descriptor(q, c, q2.data());
-          qq = q2.data();
-        }
-        thread_local std::vector<std::uint32_t> cand;
-        thread_local std::vector<double> ws;
-        sparse_weights(qq, c, two_stage ? rows2 : rows1, two_stage ? index2 : index1,
-                       two_stage ? inv_h2_second : inv_h2, cand, ws);
-        for (std::size_t a = 0; a < cand.size(); ++a) sum.add(ws[a], value[cand[a]]);
-        return sum;
-      }
-      thread_local std::vector<double> w;
-      final_weights(q, c, sample, w);
-      for (std::size_t i = 0; i < N; ++i) sum.add(w[i], value[i]);
-      return sum;
     }
   };
 

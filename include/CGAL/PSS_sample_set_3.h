@@ -96,6 +96,54 @@ public:
     init(std::move(points), std::move(normals));
   }
 
+  /*!
+  The cell representatives of `S`: the samples binned in the cubes of side `cell` (and by the
+  axis and sign of their normal's largest coordinate, so that the two sides of a thin
+  structure stay apart), each bin replaced by the mean of its positions and normals with the
+  number of its samples as its mass (the models weigh a sample's kernel by its mass). A
+  surface of scale t >> `cell` over them is the surface over `S` with t^2 / cell^2 fewer
+  neighbours per fit.
+  */
+  static std::shared_ptr<const PSS_sample_set_3> cell_representatives(const PSS_sample_set_3& S, double cell)
+  {
+    struct Bin { Vector3 p = Vector3::Zero(), n = Vector3::Zero(); double count = 0; std::size_t first = 0; };
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(S.size());
+    for (std::size_t i = 0; i < S.size(); ++i) {
+      const Vector3 c = (S.point(i) - S.bbox_min()) / cell;
+      const Vector3& n = S.normal(i);
+      int axis = 0;
+      for (int a = 1; a < 3; ++a) if (std::abs(n[a]) > std::abs(n[axis])) axis = a;
+      const std::uint64_t side = std::uint64_t(2 * axis + (n[axis] < 0 ? 1 : 0));
+      const std::uint64_t x = std::uint64_t(c.x()) & 0xfffff, y = std::uint64_t(c.y()) & 0xfffff, z = std::uint64_t(c.z()) & 0xfffff;
+      keys[i] = {(((x << 20 | y) << 20 | z) << 3) | side, std::uint32_t(i)};
+    }
+    std::sort(keys.begin(), keys.end());
+    std::vector<Vector3> p, n;
+    std::vector<double> mass;
+    for (std::size_t a = 0; a < keys.size();) {
+      std::size_t b = a;
+      Vector3 sp = Vector3::Zero(), sn = Vector3::Zero();
+      for (; b < keys.size() && keys[b].first == keys[a].first; ++b) { sp += S.point(keys[b].second); sn += S.normal(keys[b].second); }
+      const double count = double(b - a);
+      p.push_back(sp / count);
+      n.push_back(sn.norm() > 1e-6 * count ? Vector3(sn) : S.normal(keys[a].second));
+      mass.push_back(count);
+      a = b;
+    }
+    auto r = std::make_shared<PSS_sample_set_3>(std::move(p), std::move(n), std::move(mass));
+    return r;
+  }
+
+  /// Builds a sample set whose samples carry masses (see `cell_representatives()`).
+  PSS_sample_set_3(std::vector<Vector3> points, std::vector<Vector3> normals, std::vector<double> masses)
+  {
+    if (masses.size() != points.size()) throw NLPSS::Invalid_point_set("the number of masses differs from the number of points");
+    for (double x : masses)
+      if (!(x > 0) || !std::isfinite(x)) throw NLPSS::Invalid_point_set("masses must be finite and positive");
+    init(std::move(points), std::move(normals));
+    m_mass = std::move(masses);
+  }
+
   PSS_sample_set_3(const PSS_sample_set_3&) = delete;
   PSS_sample_set_3& operator=(const PSS_sample_set_3&) = delete;
 
@@ -109,6 +157,8 @@ public:
   const std::vector<Vector3>& points() const { return m_points; }
   /// All unit normals, in the order of the input.
   const std::vector<Vector3>& normals() const { return m_normals; }
+  /// The mass of sample `i`: 1, but for cell representatives (see `cell_representatives()`).
+  double mass(std::size_t i) const { return m_mass.empty() ? 1.0 : m_mass[i]; }
 
   /// The average spacing `s` (see the class documentation), the unit of all scales.
   double average_spacing() const { return m_spacing; }
@@ -217,6 +267,7 @@ private:
   }
 
   std::vector<Vector3> m_points, m_normals;
+  std::vector<double> m_mass;  // empty: all 1
   Vector3 m_min, m_max, m_centroid;
   double m_spacing = 0;
   Adaptor m_adaptor;

@@ -53,8 +53,8 @@ private:
         if (refit > 0) alpha = std::exp(-(ni - grad).squaredNorm() / sigma_n2);
         const double a = 1 - nb.d2[i];
         if (a <= 0) continue;
-        const double phi = a * a * a * a;
-        const Vector3 dphi = -8 * a * a * a * px;  // gradient of (1 - |px|^2)^4
+        const double phi = a * a * a * a * nb.m[i];
+        const Vector3 dphi = -8 * a * a * a * nb.m[i] * px;  // gradient of m (1 - |px|^2)^4
         const double w = alpha * phi;
         const Vector3 gw = alpha * dphi;
         sW += w; sGw += gw; sF += w * fx; sGF += gw * fx; sN += w * ni;

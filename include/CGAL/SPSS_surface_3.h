@@ -41,7 +41,7 @@ private:
   {
     double W = 0; Vector3 c = Vector3::Zero(), n = Vector3::Zero();
     for (std::size_t i = 0; i < nb.y.size(); ++i) {
-      const double w = NLPSS::internal::pss_weight(nb.d2[i]);
+      const double w = NLPSS::internal::pss_weight(nb.d2[i]) * nb.m[i];
       W += w; c += w * nb.y[i]; n += w * nb.n[i];
     }
     if (!(W > 0) || n.norm() < 1e-6 * W) return this->fallback_plane(q, nb, flags);

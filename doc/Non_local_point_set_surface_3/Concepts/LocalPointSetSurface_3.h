@@ -26,8 +26,9 @@ public:
   typedef Geom_traits::FT FT;
   /// the point type of the kernel.
   typedef Geom_traits::Point_3 Point_3;
-  /// the type of the leave-one-out guard: while alive, the given sample is ignored by this thread's fits.
-  /// Constructed from a sample index (`std::size_t(-1)`: none).
+  /// the type of the leave-one-out guard: while alive, the given sample is ignored by this
+  /// thread's fits over the given sample set. Constructed from the sample set and a sample
+  /// index (`std::size_t(-1)`: none).
   typedef unspecified_type Leave_out;
 
   /// the surface at scale `t` (absolute, or in average spacings) over shared samples.

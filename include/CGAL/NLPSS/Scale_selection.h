@@ -144,6 +144,7 @@ Scale_selection select_scale(const LocalModel& model, const std::vector<double>&
     thread_local std::vector<std::pair<std::uint32_t, Vector3>> overrides;
     normals.without(i, overrides);
     Fit_view view;
+    view.set = &S;
     view.left_out = std::uint32_t(i);
     view.normals = &normals.normals();
     view.normal_overrides = &overrides;

@@ -53,6 +53,23 @@ enum class Evaluation {
   interpolated
 };
 
+/// \ingroup PkgNLPSSRef
+/// How the non-local sums of eq.\ (5) run over the samples.
+enum class Sum {
+  /// Every sample: O(N) per evaluation, the reference.
+  exact,
+  /// The `max_candidates` nearest patches in a kd-tree over a PCA projection of the
+  /// descriptors, ranked by their exact distance, plus an unbiased systematic subsample of
+  /// `tail_samples` of the others.
+  indexed,
+  /// A tree of descriptor clusters guided by a Gaussian model of each: the samples of the
+  /// clusters that carry most of the weight exactly, a weight-proportional systematic sample
+  /// of the others (unbiased); a bounded cost per evaluation, whatever the number of samples.
+  /// Measured at 20k samples, sigma 0.5 %: RMS within 0.4 % of `exact` (dimpled sphere,
+  /// ridged torus, blob).
+  clustered
+};
+
 /*!
 \ingroup PkgNLPSSRef
 \brief The parameters of the non-local point set surface (the arguments that CGAL's closed
@@ -64,6 +81,14 @@ struct Parameters
   Length t0 = Length::spacings(15);
   /// Fine scale t1 of the patch values (paper: 2 to 4 s). Must be smaller than t0.
   Length t1 = Length::spacings(3);
+  /// If set, the coarse surface S_t0 is fitted to cell representatives of the samples (the
+  /// mean position and normal of the samples in cubes of this side, weighted by their number;
+  /// see `PSS_sample_set_3::cell_representatives()`): S_t0 is smooth at scale t0, and its fits
+  /// have about (t0 / cell)^2 neighbours instead of hundreds. Unset (the default) or 0: S_t0
+  /// over the samples themselves. (Measured at 20k samples, sigma 0.5 %, cell t0 / 4: RMS to
+  /// the truth +1.2 % on the dimpled sphere, -0.1 % on the ridged torus, -1.7 % on the blob;
+  /// not yet the default.)
+  std::optional<Length> coarse_cell;
   /// Side l of the square patch on the tangent plane; default t0 / 3 (paper section III.C).
   std::optional<Length> patch_size;
   /// Patch resolution n: patches of (2n + 1)^2 values (paper: 5 x 5, n = 2).
@@ -108,10 +133,12 @@ struct Parameters
   bool two_stage = true;
   /// The similarity of the second stage, as a multiple of h.
   double second_stage_h_factor = 0.3;
-  /// Exact non-local sum over all samples (O(N) per evaluation). Default false: the indexed
-  /// sum takes the `max_candidates` patches nearest in a PCA projection of the descriptors to
-  /// `index_dimension` dimensions (a kd-tree), ranked by their exact distance.
+  /// The policy of the non-local sums (see `Sum`).
+  Sum sum = Sum::indexed;
+  /// `true` is `sum = Sum::exact` (kept for compatibility).
   bool exact_sum = false;
+  /// The policy in effect: `Sum::exact` if `exact_sum`, else `sum`.
+  Sum sum_policy() const { return exact_sum ? Sum::exact : sum; }
   /// Indexed sum: the number of nearest patches in the index, for the patch and its rotation
   /// by 180 degrees.
   int max_candidates = 256;
@@ -145,6 +172,8 @@ struct Parameters
       throw Invalid_parameter("t1 must be smaller than t0 (t1 = " + std::to_string(t1.resolve(spacing)) +
                               ", t0 = " + std::to_string(t0.resolve(spacing)) + ")");
     if (patch_size) patch_size->check_positive("the patch size l");
+    if (coarse_cell && (!(coarse_cell->value >= 0) || !std::isfinite(coarse_cell->value)))
+      throw Invalid_parameter("coarse_cell must be finite and >= 0");
     if (patch_resolution < 1 || patch_resolution > 16)
       throw Invalid_parameter("the patch resolution n must be in [1, 16] (got " + std::to_string(patch_resolution) + ")");
     if (h && (!(*h > 0) || !std::isfinite(*h))) throw Invalid_parameter("h must be finite and positive");

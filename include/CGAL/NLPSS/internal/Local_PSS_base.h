@@ -75,20 +75,35 @@ struct Neighborhood
   std::vector<Vector3> y;       // local positions
   std::vector<double> d2;       // |y_i|^2
   std::vector<Vector3> n;       // unit normals
+  std::vector<double> m;        // masses (1 but for cell representatives): kernel weight factors
   double radius = 0;
   unsigned flags = 0;
 };
 
-// What the fits of the calling thread see, set for a scope by a Fit_context guard: by
-// default every sample with its own normal. Leave-one-out and cross-validation change it:
-// one sample can be left out (its descriptor must not contain its own noise), and the
-// normals can be replaced by another array, itself with a few per-sample overrides (normals
-// estimated without the left-out sample, see Scale_selection.h).
+// What the fits over the sample set `set` by the calling thread see, set for a scope by a
+// Fit_context guard: by default every sample with its own normal. Leave-one-out and
+// cross-validation change it: one sample can be left out (its descriptor must not contain its
+// own noise), and the normals can be replaced by another array, itself with a few per-sample
+// overrides (normals estimated without the left-out sample, see Scale_selection.h). Fits over
+// another sample set (the coarse surface's cell representatives) are not affected.
+// A pool of candidate neighbours: every sample of the set within `radius` of `center`. A fit
+// at q whose support ball lies inside the pool's ball selects its neighbours from the pool
+// instead of searching the kd-tree (the same samples); the fits of one patch descriptor share
+// one pool (one search per patch instead of one per grid point).
+struct Neighbor_pool
+{
+  Vector3 center = Vector3::Zero();
+  double radius = 0;
+  std::vector<std::uint32_t> index;
+};
+
 struct Fit_view
 {
+  const PSS_sample_set_3* set = nullptr;
   std::uint32_t left_out = std::uint32_t(-1);
   const std::vector<Vector3>* normals = nullptr;
   const std::vector<std::pair<std::uint32_t, Vector3>>* normal_overrides = nullptr;
+  const Neighbor_pool* pool = nullptr;
 };
 
 inline Fit_view& current_fit_view()
@@ -101,10 +116,21 @@ struct Fit_context
 {
   Fit_view previous;
   explicit Fit_context(const Fit_view& v) : previous(current_fit_view()) { current_fit_view() = v; }
-  // Leave-one-out of sample i (none for std::size_t(-1)), normals unchanged.
-  explicit Fit_context(std::size_t i) : previous(current_fit_view())
+  // Leave-one-out of sample i of `set` (none for std::size_t(-1)), normals unchanged.
+  Fit_context(const PSS_sample_set_3& set, std::size_t i) : previous(current_fit_view())
   {
-    current_fit_view().left_out = std::uint32_t(i);
+    Fit_view v;
+    v.set = &set;
+    v.left_out = std::uint32_t(i);
+    current_fit_view() = v;
+  }
+  // The current view of `set` (left-out sample, normals) with the candidate pool `pool`.
+  Fit_context(const PSS_sample_set_3& set, const Neighbor_pool& pool) : previous(current_fit_view())
+  {
+    Fit_view v = previous.set == &set ? previous : Fit_view();
+    v.set = &set;
+    v.pool = &pool;
+    current_fit_view() = v;
   }
   ~Fit_context() { current_fit_view() = previous; }
   Fit_context(const Fit_context&) = delete;
@@ -151,7 +177,8 @@ public:
   void set_max_iterations(int it) { m_max_iterations = it; }
   int max_iterations() const { return m_max_iterations; }
 
-  /// Leaves sample `i` out of every fit of the calling thread for the guard's lifetime.
+  /// `Leave_out guard(samples, i)` leaves sample `i` of `samples` out of every fit of the
+  /// calling thread over them for the guard's lifetime.
   using Leave_out = Fit_context;
 
   // ---- support rule --------------------------------------------------------------
@@ -163,9 +190,23 @@ public:
     thread_local std::vector<Neighbor> found;
     thread_local std::vector<double> dist;
     const PSS_sample_set_3& S = *m_samples;
+    static const Fit_view none;
+    const Fit_view& view = current_fit_view().set == &S ? current_fit_view() : none;
     double r = m_t;
     nb.flags = 0;
-    S.radius_search(q, r, found);
+    // From the pool while the support ball lies inside it (the kd-tree's answer, in the pool's
+    // order), else from the kd-tree.
+    const double room = view.pool ? view.pool->radius - (q - view.pool->center).norm() : -1;
+    auto search = [&](double radius) {
+      if (radius > room) return S.radius_search(q, radius, found);
+      found.clear();
+      const double r2 = radius * radius;
+      for (const std::uint32_t j : view.pool->index) {
+        const double d2 = (S.point(j) - q).squaredNorm();
+        if (d2 < r2) found.emplace_back(j, d2);
+      }
+    };
+    search(r);
     double dk2 = 0;
     if (found.size() >= m_k) {
       dist.resize(found.size());
@@ -180,9 +221,8 @@ public:
     if (grown > r) {
       r = grown;
       nb.flags |= SUPPORT_GROWN;
-      S.radius_search(q, r, found);
+      search(r);
     }
-    const Fit_view& view = current_fit_view();
     const std::uint32_t skip = view.left_out;
     if (skip != std::uint32_t(-1))
       found.erase(std::remove_if(found.begin(), found.end(), [skip](const Neighbor& a) { return a.first == skip; }), found.end());
@@ -193,11 +233,13 @@ public:
     nb.y.resize(found.size());
     nb.d2.resize(found.size());
     nb.n.resize(found.size());
+    nb.m.resize(found.size());
     for (std::size_t i = 0; i < found.size(); ++i) {
       nb.index[i] = found[i].first;
       nb.y[i] = (S.point(found[i].first) - q) * inv_r;
       nb.d2[i] = nb.y[i].squaredNorm();
       nb.n[i] = normals[found[i].first];
+      nb.m[i] = S.mass(found[i].first);
     }
     if (view.normal_overrides)
       for (const auto& o : *view.normal_overrides)
@@ -294,7 +336,7 @@ protected:
     double W = 0; Vector3 c = Vector3::Zero(), n = Vector3::Zero();
     std::size_t nearest = 0;
     for (std::size_t i = 0; i < nb.y.size(); ++i) {
-      const double w = pss_weight(nb.d2[i]) + 1e-30;
+      const double w = pss_weight(nb.d2[i]) * nb.m[i] + 1e-30;
       W += w; c += w * nb.y[i]; n += w * nb.n[i];
       if (nb.d2[i] < nb.d2[nearest]) nearest = i;
     }

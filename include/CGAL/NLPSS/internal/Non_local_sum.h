@@ -1,0 +1,540 @@
+// Copyright (c) 2026 The NLPSS package authors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef CGAL_NLPSS_INTERNAL_NON_LOCAL_SUM_H
+#define CGAL_NLPSS_INTERNAL_NON_LOCAL_SUM_H
+
+// Eq. (9) and the sums of eq. (5): over the samples j outside the exclusion ball around the
+// base point c, the similarity weights w_j = exp(-d^2(q, D_j) / h^2) of a query descriptor q
+// against the descriptors D_j (eq. 8), and the weighted sums of per-sample values (stage two)
+// or of the descriptors themselves (stage one of the two-stage estimator). One interface, the
+// policy chosen at run time by `Parameters::sum`:
+//   Exact_sum    every sample (O(N) per query);
+//   Indexed_sum  the nearest patches in a PCA kd-tree, exactly, plus an unbiased systematic
+//                subsample of the others;
+//   Clustered_sum  a tree of descriptor clusters: the nodes near the query by a Gaussian model
+//                of each, the heaviest of them exactly, the far ones skipped.
+
+#include <CGAL/NLPSS/parameters.h>
+#include <CGAL/NLPSS/internal/Descriptor_index.h>
+#include <CGAL/PSS_sample_set_3.h>
+
+#include <Eigen/Core>
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <random>
+#include <functional>
+#include <memory>
+#include <vector>
+
+namespace CGAL {
+namespace NLPSS {
+
+/// \ingroup PkgNLPSSRef
+/// The sums of the non-local mean of eq.\ (5): sum w, sum w m and sum w^2.
+struct Weighted_sum
+{
+  double weight = 0;    ///< sum w
+  double weighted = 0;  ///< sum w m
+  double weight2 = 0;   ///< sum w^2
+  /// Adds the value `m` with the weight `w`.
+  void add(double w, double m) { weight += w; weighted += w * m; weight2 += w * w; }
+  /// The weighted mean (0 without weight).
+  double mean() const { return weight > 0 ? weighted / weight : 0.0; }
+  /// The effective number of samples (sum w)^2 / sum w^2.
+  double effective_count() const { return weight2 > 0 ? weight * weight / weight2 : 0.0; }
+};
+
+namespace internal {
+
+// What every sum is built over: the descriptors (P x N, structure of arrays), whether they are
+// compared also rotated by 180 degrees (the reversed grid), the samples and the radius of the
+// exclusion ball (samples closer than it to the base point get no weight), the similarity h
+// and the per-sample values that sum() averages.
+struct Sum_data
+{
+  const std::vector<float>* descriptors = nullptr;
+  std::size_t N = 0;
+  int P = 0;
+  bool rotations = false;
+  const PSS_sample_set_3* samples = nullptr;
+  double exclusion = 0;
+  double inv_h2 = 1;                 // 1 / h^2 of eq. (9)
+  const double* values = nullptr;    // the values the sums average (stage two)
+  const float* column(int k) const { return descriptors->data() + std::size_t(k) * N; }
+};
+
+class Non_local_sum
+{
+public:
+  virtual ~Non_local_sum() = default;
+  // The sums of values[j] with weights exp(-||q - D_j||^2 / P * inv_h2) (eq. 8-9).
+  virtual Weighted_sum sum(const float* q, const Vector3& c) const = 0;
+  // The weighted mean of the descriptors, written to out (q itself where no weight).
+  virtual void mean_descriptor(const float* q, const Vector3& c, float* out) const = 0;
+};
+
+// Every sample; the distance loop runs over the structure-of-arrays layout (vectorised).
+class Exact_sum : public Non_local_sum
+{
+public:
+  explicit Exact_sum(const Sum_data& d) : m(d) {}
+
+  Weighted_sum sum(const float* q, const Vector3& c) const override
+  {
+    thread_local std::vector<double> w;
+    weights(q, c, w);
+    Weighted_sum s;
+    for (std::size_t i = 0; i < m.N; ++i) s.add(w[i], m.values[i]);
+    return s;
+  }
+
+  void mean_descriptor(const float* q, const Vector3& c, float* out) const override
+  {
+    thread_local std::vector<double> w;
+    weights(q, c, w);
+    double sw = 0;
+    for (std::size_t i = 0; i < m.N; ++i) sw += w[i];
+    for (int k = 0; k < m.P; ++k) {
+      if (!(sw > 0)) { out[k] = q[k]; continue; }
+      const float* col = m.column(k);
+      double acc = 0;
+      for (std::size_t i = 0; i < m.N; ++i) acc += w[i] * col[i];
+      out[k] = float(acc / sw);
+    }
+  }
+
+  // The weights of every sample (0 in the exclusion ball).
+  void weights(const float* q, const Vector3& c, std::vector<double>& w) const
+  {
+    const double inv_h2 = m.inv_h2;
+    thread_local std::vector<float> d2, d2r;
+    const std::size_t N = m.N;
+    const int P = m.P;
+    d2.assign(N, 0.f);
+    for (int k = 0; k < P; ++k) {
+      const float a = q[k];
+      const float* col = m.column(k);
+      float* acc = d2.data();
+      for (std::size_t i = 0; i < N; ++i) { const float e = col[i] - a; acc[i] += e * e; }
+    }
+    if (m.rotations) {
+      d2r.assign(N, 0.f);
+      for (int k = 0; k < P; ++k) {
+        const float a = q[P - 1 - k];
+        const float* col = m.column(k);
+        float* acc = d2r.data();
+        for (std::size_t i = 0; i < N; ++i) { const float e = col[i] - a; acc[i] += e * e; }
+      }
+      for (std::size_t i = 0; i < N; ++i) d2[i] = (std::min)(d2[i], d2r[i]);
+    }
+    w.resize(N);
+    const double scale = inv_h2 / double(P);  // eq. (8): d^2 = ||.||^2 / (2n+1)^2
+    for (std::size_t i = 0; i < N; ++i) {
+      const double e = double(d2[i]) * scale;
+      w[i] = e < 40 ? std::exp(-e) : 0.0;  // eq. (9)
+    }
+    if (m.exclusion > 0) {
+      thread_local std::vector<Neighbor> near;
+      m.samples->radius_search(c, m.exclusion, near);
+      for (const auto& p : near) w[p.first] = 0;
+    }
+  }
+
+private:
+  Sum_data m;
+};
+
+// The `max_candidates` patches nearest to the query in an orthogonal PCA projection of the
+// descriptors (a kd-tree; the projection never increases distances), for the query and its
+// rotation, ranked by their exact distance, plus a systematic subsample of `tail_samples` of
+// the other patches with weights multiplied by the inverse sampling rate: an unbiased estimate
+// of the rest of the sum, which matters where thousands of patches are similar (smooth parts)
+// and the nearest ones are those sharing the query's noise. Candidates in index order, so sums
+// are deterministic.
+class Indexed_sum : public Non_local_sum
+{
+public:
+  Indexed_sum(const Sum_data& d, const Parameters& prm)
+    : m(d), m_K(std::size_t(prm.max_candidates)), m_tail(std::size_t(prm.tail_samples))
+  {
+    m_rows.resize(std::size_t(m.P) * m.N);
+    for (std::size_t i = 0; i < m.N; ++i)
+      for (int k = 0; k < m.P; ++k) m_rows[i * m.P + k] = (*m.descriptors)[std::size_t(k) * m.N + i];
+    m_index.build(*m.descriptors, m.N, m.P, prm.index_dimension);
+  }
+
+  Weighted_sum sum(const float* q, const Vector3& c) const override
+  {
+    thread_local std::vector<std::uint32_t> cand;
+    thread_local std::vector<double> ws;
+    weights(q, c, cand, ws);
+    Weighted_sum s;
+    for (std::size_t a = 0; a < cand.size(); ++a) s.add(ws[a], m.values[cand[a]]);
+    return s;
+  }
+
+  void mean_descriptor(const float* q, const Vector3& c, float* out) const override
+  {
+    thread_local std::vector<std::uint32_t> cand;
+    thread_local std::vector<double> ws, acc;
+    weights(q, c, cand, ws);
+    const int P = m.P;
+    double sw = 0;
+    acc.assign(P, 0.0);
+    for (std::size_t a = 0; a < cand.size(); ++a) {
+      if (ws[a] == 0) continue;
+      sw += ws[a];
+      const float* r = &m_rows[std::size_t(cand[a]) * P];
+      for (int k = 0; k < P; ++k) acc[k] += ws[a] * r[k];
+    }
+    for (int k = 0; k < P; ++k) out[k] = sw > 0 ? float(acc[k] / sw) : q[k];
+  }
+
+private:
+  void weights(const float* q, const Vector3& c, std::vector<std::uint32_t>& cand, std::vector<double>& w) const
+  {
+    const double inv_h2 = m.inv_h2;
+    const std::size_t N = m.N;
+    const int P = m.P;
+    m_index.candidates(q, m_K, cand);
+    if (m.rotations) {
+      thread_local std::vector<float> qr;
+      thread_local std::vector<std::uint32_t> c2;
+      qr.assign(q, q + P);
+      std::reverse(qr.begin(), qr.end());
+      m_index.candidates(qr.data(), m_K, c2);
+      cand.insert(cand.end(), c2.begin(), c2.end());
+    }
+    std::sort(cand.begin(), cand.end());
+    cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
+    const std::size_t n_near = cand.size();
+    std::size_t stride = 1;
+    if (N > n_near + m_tail && m_tail > 0) {
+      stride = (std::max<std::size_t>)(1, (N - n_near) / m_tail);
+      const std::size_t offset = std::hash<double>()(c.x() + 3 * c.y() + 7 * c.z()) % stride;
+      for (std::size_t j = offset; j < N; j += stride)
+        if (!std::binary_search(cand.begin(), cand.begin() + n_near, std::uint32_t(j))) cand.push_back(std::uint32_t(j));
+    } else if (N > n_near) {
+      // Small sets: all the other samples.
+      cand.resize(N);
+      std::vector<char> in(N, 0);
+      for (std::size_t a = 0; a < n_near; ++a) in[cand[a]] = 1;
+      std::size_t t = n_near;
+      for (std::size_t j = 0; j < N; ++j) if (!in[j]) cand[t++] = std::uint32_t(j);
+    }
+    w.resize(cand.size());
+    const double scale = inv_h2 / double(P);
+    const double ex2 = m.exclusion * m.exclusion;
+    for (std::size_t a = 0; a < cand.size(); ++a) {
+      const std::uint32_t j = cand[a];
+      if (ex2 > 0 && (m.samples->point(j) - c).squaredNorm() < ex2) { w[a] = 0; continue; }
+      const float* r = &m_rows[std::size_t(j) * P];
+      float d2 = 0, d2r = 0;
+      for (int k = 0; k < P; ++k) { const float e = r[k] - q[k]; d2 += e * e; }
+      if (m.rotations) {
+        for (int k = 0; k < P; ++k) { const float e = r[k] - q[P - 1 - k]; d2r += e * e; }
+        d2 = (std::min)(d2, d2r);
+      }
+      const double e = double(d2) * scale;
+      w[a] = e < 40 ? std::exp(-e) : 0.0;  // eq. (9)
+      if (a >= n_near) w[a] *= double(stride);
+    }
+  }
+
+  Sum_data m;
+  std::size_t m_K, m_tail;
+  std::vector<float> m_rows;  // the descriptors row-major
+  Descriptor_index m_index;
+};
+
+// A tree of descriptor clusters that finds where a query's weight lies without visiting every
+// sample. The descriptors are rotated into their principal axes (an orthonormal rotation:
+// distances unchanged) and split into a binary tree (median splits along the coordinate of
+// largest spread, down to leaf_size samples); every node keeps its size, mean and
+// per-coordinate variance s_k^2. A node's weight is estimated by the expectation of the
+// Gaussian weight under a Gaussian model of the node, times its size:
+//   E[exp(-||q - y||^2 / H)] = prod_k (1 + 2 s_k^2 / H)^(-1/2) exp(-sum_k (q_k - mu_k)^2 / (H + 2 s_k^2)),
+// H = h^2 (2n+1)^2. From the root, the node of largest estimated weight is split into its
+// children, at most max_refinements times. The leaves of largest estimated weight are then
+// summed exactly (exact_share of the estimate, at most max_exact_members samples), and every
+// other node by a systematic sample of samples_per_node of its members with their exact
+// weights times the sampling stride: an unbiased estimate, as the model only guides (used
+// as the estimate itself, it smoothed the relief shapes' result by 1-2 % measured against the
+// exact sum). The exclusion ball holds exactly; the query is compared with both rotations.
+// The cost of a query is bounded independently of the number of samples.
+class Clustered_sum : public Non_local_sum
+{
+public:
+  static constexpr std::size_t leaf_size = 64;
+  static constexpr double exact_share = 0.9;
+  static constexpr std::size_t max_exact_members = 3072;
+  static constexpr std::size_t max_refinements = 192;
+  static constexpr std::size_t sampled_members = 4096;
+
+  explicit Clustered_sum(const Sum_data& d) : m(d), m_H(double(d.P) / d.inv_h2)
+  {
+    const std::size_t N = m.N;
+    const int P = m.P;
+    // Principal axes, from a deterministic subsample.
+    const std::size_t stride = (std::max<std::size_t>)(1, N / 20000);
+    Eigen::VectorXd mean = Eigen::VectorXd::Zero(P), x(P);
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < N; i += stride, ++count)
+      for (int k = 0; k < P; ++k) mean[k] += m.column(k)[i];
+    mean /= double((std::max<std::size_t>)(count, 1));
+    Eigen::MatrixXd C = Eigen::MatrixXd::Zero(P, P);
+    for (std::size_t i = 0; i < N; i += stride) {
+      for (int k = 0; k < P; ++k) x[k] = m.column(k)[i] - mean[k];
+      C.noalias() += x * x.transpose();
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(C);
+    m_R = eig.eigenvectors().rowwise().reverse().cast<float>();  // largest variance first
+    std::vector<float> Y(N * P);
+    Eigen::VectorXf xf(P);
+    for (std::size_t i = 0; i < N; ++i) {
+      for (int k = 0; k < P; ++k) xf[k] = m.column(k)[i];
+      Eigen::Map<Eigen::VectorXf>(&Y[i * P], P) = m_R.transpose() * xf;
+    }
+    m_order.resize(N);
+    for (std::size_t i = 0; i < N; ++i) m_order[i] = std::uint32_t(i);
+    if (N > 0) build(Y, 0, N);
+    m_leaf_begin.push_back(std::uint32_t(N));
+    // Members in a deterministic random order within every leaf, so that the first members of
+    // a leaf are a random sample of it (and contiguous in memory).
+    std::mt19937 rng(12345);
+    for (const std::uint32_t b : m_leaf_begin)
+      if (b < N) {
+        const std::uint32_t e = *std::upper_bound(m_leaf_begin.begin(), m_leaf_begin.end(), b);
+        std::shuffle(m_order.begin() + b, m_order.begin() + e, rng);
+      }
+    m_rows.resize(N * P);
+    m_points.resize(N);
+    for (std::size_t t = 0; t < N; ++t) {
+      std::copy_n(&Y[std::size_t(m_order[t]) * P], P, &m_rows[t * P]);
+      m_points[t] = m.samples->point(m_order[t]);
+    }
+  }
+
+  Weighted_sum sum(const float* q, const Vector3& c) const override
+  {
+    Weighted_sum s;
+    run(q, c, [&](std::size_t t, double w) { s.add(w, m.values[m_order[t]]); });
+    return s;
+  }
+
+  void mean_descriptor(const float* q, const Vector3& c, float* out) const override
+  {
+    thread_local Eigen::VectorXd acc;
+    const int P = m.P;
+    acc.setZero(P);
+    double sw = 0;
+    run(q, c, [&](std::size_t t, double w) {
+      sw += w;
+      const float* r = &m_rows[t * P];
+      for (int k = 0; k < P; ++k) acc[k] += w * r[k];
+    });
+    if (!(sw > 0)) { std::copy_n(q, P, out); return; }
+    const Eigen::VectorXf mean_y = (acc / sw).cast<float>();
+    Eigen::Map<Eigen::VectorXf>(out, P) = m_R * mean_y;  // back from the principal axes
+  }
+
+private:
+  struct Node
+  {
+    std::uint32_t begin, end;
+    std::int32_t left = -1, right = -1;  // children (none for a leaf)
+    std::uint32_t first_leaf = 0, last_leaf = 0;  // the leaves below, [first, last)
+    double log_norm = 0;                 // sum_k log((1 + 2 s_k^2 / H)^(-1/2))
+    double size() const { return double(end - begin); }
+  };
+
+  // The node over m_order[b, e) and its subtree; returns its index.
+  std::int32_t build(const std::vector<float>& Y, std::size_t b, std::size_t e)
+  {
+    const int P = m.P;
+    const std::int32_t id = std::int32_t(m_nodes.size());
+    m_nodes.push_back(Node{std::uint32_t(b), std::uint32_t(e)});
+    m_mu.resize(m_nodes.size() * P);
+    m_a.resize(m_nodes.size() * P);
+    std::vector<double> mean(P, 0.0), var(P, 0.0);
+    std::vector<float> lo(P, std::numeric_limits<float>::max()), hi(P, -std::numeric_limits<float>::max());
+    for (std::size_t t = b; t < e; ++t) {
+      const float* y = &Y[std::size_t(m_order[t]) * P];
+      for (int k = 0; k < P; ++k) { mean[k] += y[k]; lo[k] = (std::min)(lo[k], y[k]); hi[k] = (std::max)(hi[k], y[k]); }
+    }
+    const double n = double(e - b);
+    for (int k = 0; k < P; ++k) mean[k] /= n;
+    for (std::size_t t = b; t < e; ++t) {
+      const float* y = &Y[std::size_t(m_order[t]) * P];
+      for (int k = 0; k < P; ++k) { const double z = y[k] - mean[k]; var[k] += z * z; }
+    }
+    Node nd{std::uint32_t(b), std::uint32_t(e)};
+    int widest = 0;
+    for (int k = 0; k < P; ++k) {
+      const double s2 = var[k] / n;
+      m_mu[id * P + k] = float(mean[k]);
+      m_a[id * P + k] = float(1 / (m_H + 2 * s2));
+      nd.log_norm -= 0.5 * std::log1p(2 * s2 / m_H);
+      if (hi[k] - lo[k] > hi[widest] - lo[widest]) widest = k;
+    }
+    if (e - b > leaf_size && hi[widest] > lo[widest]) {
+      const std::size_t mid = b + (e - b) / 2;
+      std::nth_element(m_order.begin() + b, m_order.begin() + mid, m_order.begin() + e, [&](std::uint32_t u, std::uint32_t v) {
+        const float yu = Y[std::size_t(u) * P + widest], yv = Y[std::size_t(v) * P + widest];
+        return yu < yv || (yu == yv && u < v);
+      });
+      nd.first_leaf = std::uint32_t(m_leaf_begin.size());
+      nd.left = build(Y, b, mid);
+      nd.right = build(Y, mid, e);
+      nd.last_leaf = std::uint32_t(m_leaf_begin.size());
+    } else {
+      nd.first_leaf = std::uint32_t(m_leaf_begin.size());
+      m_leaf_begin.push_back(std::uint32_t(b));
+      nd.last_leaf = nd.first_leaf + 1;
+    }
+    m_nodes[id] = nd;
+    return id;
+  }
+
+  // Calls add(t, w) for the samples outside the exclusion ball that the sum takes (position t
+  // in tree order), w their weight times their sampling stride.
+  template <class Add>
+  void run(const float* q, const Vector3& c, const Add& add) const
+  {
+    const int P = m.P;
+    thread_local Eigen::VectorXf yq, yr, qr;
+    thread_local std::vector<std::pair<std::uint32_t, double>> frontier;
+    thread_local std::vector<std::pair<std::uint32_t, double>> modelled;  // node, weight per member
+    if (m_nodes.empty()) return;
+    const Eigen::Map<const Eigen::VectorXf> qm(q, P);
+    yq = m_R.transpose() * qm;
+    if (m.rotations) { qr = qm.reverse(); yr = m_R.transpose() * qr; }
+    const double scale = 1 / m_H;
+    auto model_weight = [&](std::size_t id) {
+      const float* mu = &m_mu[id * P];
+      const float* a = &m_a[id * P];
+      float e1 = 0;
+      for (int k = 0; k < P; ++k) { const float d = yq[k] - mu[k]; e1 += a[k] * d * d; }
+      if (m.rotations) {
+        float e2 = 0;
+        for (int k = 0; k < P; ++k) { const float d = yr[k] - mu[k]; e2 += a[k] * d * d; }
+        e1 = (std::min)(e1, e2);
+      }
+      const double ex = double(e1) - m_nodes[id].log_norm;
+      return ex < 40 ? std::exp(-ex) : 0.0;
+    };
+    // Refinement by weight: the modelled node of largest weight is replaced by its children
+    // until it is a leaf or `max_refinements` nodes were split, so that the cost of a query
+    // does not grow with the number of samples. `modelled` holds the leaves met on the way,
+    // `frontier` (a heap by weight) the other modelled nodes.
+    auto lighter = [&](const std::pair<std::uint32_t, double>& x, const std::pair<std::uint32_t, double>& y) {
+      const double mx = x.second * m_nodes[x.first].size(), my = y.second * m_nodes[y.first].size();
+      return mx < my || (mx == my && x.first > y.first);
+    };
+    modelled.clear();
+    frontier.clear();
+    auto push = [&](std::uint32_t id) {
+      const double w = model_weight(id);
+      if (!(w > 0)) return;
+      frontier.emplace_back(id, w);
+      std::push_heap(frontier.begin(), frontier.end(), lighter);
+    };
+    push(0);
+    for (std::size_t split = 0; split < max_refinements && !frontier.empty();) {
+      std::pop_heap(frontier.begin(), frontier.end(), lighter);
+      const auto x = frontier.back();
+      frontier.pop_back();
+      const Node& nd = m_nodes[x.first];
+      if (nd.left < 0) { modelled.push_back(x); continue; }
+      push(std::uint32_t(nd.left));
+      push(std::uint32_t(nd.right));
+      ++split;
+    }
+    modelled.insert(modelled.end(), frontier.begin(), frontier.end());
+    double total = 0;
+    for (const auto& x : modelled) total += x.second * m_nodes[x.first].size();
+    // The heaviest leaves, summed exactly; the other nodes, sampled.
+    auto mass = [&](const std::pair<std::uint32_t, double>& x) { return x.second * m_nodes[x.first].size(); };
+    std::sort(modelled.begin(), modelled.end(), [&](const auto& x, const auto& y) {
+      return mass(x) > mass(y) || (mass(x) == mass(y) && x.first < y.first);
+    });
+    double covered = 0;
+    std::size_t members = 0, n_exact = 0;
+    for (std::size_t h = 0; h < modelled.size() && covered < exact_share * total; ++h) {
+      const Node& nd = m_nodes[modelled[h].first];
+      if (nd.left >= 0) continue;  // only leaves are summed exactly
+      if (members + (nd.end - nd.begin) > max_exact_members) break;
+      members += nd.end - nd.begin;
+      covered += mass(modelled[h]);
+      std::swap(modelled[n_exact++], modelled[h]);
+    }
+    const double rest = total - covered;
+    for (std::size_t h = 0; h < n_exact; ++h) modelled[h].second = -1;  // marks the exact ones
+    std::sort(modelled.begin(), modelled.end());  // node order: deterministic sums
+    const double ex2 = m.exclusion * m.exclusion;
+    const std::size_t offset = std::hash<double>()(c.x() + 3 * c.y() + 7 * c.z());
+    auto take = [&](std::size_t t, double stride) {
+      if (ex2 > 0 && (m_points[t] - c).squaredNorm() < ex2) return;
+      const float* r = &m_rows[t * P];
+      float d2 = 0;
+      for (int k = 0; k < P; ++k) { const float e = r[k] - yq[k]; d2 += e * e; }
+      if (m.rotations) {
+        float d2r = 0;
+        for (int k = 0; k < P; ++k) { const float e = r[k] - yr[k]; d2r += e * e; }
+        d2 = (std::min)(d2, d2r);
+      }
+      const double e = double(d2) * scale;
+      if (e < 40) add(t, std::exp(-e) * stride);  // eq. (9)
+    };
+    for (const auto& x : modelled) {
+      const Node& nd = m_nodes[x.first];
+      const std::size_t size = nd.end - nd.begin;
+      if (x.second < 0) {  // summed exactly
+        for (std::size_t t = nd.begin; t < nd.end; ++t) take(t, 1.0);
+        continue;
+      }
+      // Samples in proportion to the estimated weight, at least one: the first members of
+      // its leaves (random within a leaf), of every leaf or of every stride-th one.
+      const double k = std::ceil(double(sampled_members) * x.second * double(size) / (std::max)(rest, 1e-300));
+      const std::size_t L = nd.last_leaf - nd.first_leaf;
+      const std::size_t per_leaf = std::size_t(std::ceil((std::max)(k, 1.0) / double(L)));
+      const std::size_t leaf_stride = per_leaf > 1 ? 1 : (std::max<std::size_t>)(1, std::size_t(double(L) / (std::max)(k, 1.0)));
+      for (std::size_t l = nd.first_leaf + (leaf_stride > 1 ? offset % leaf_stride : 0); l < nd.last_leaf; l += leaf_stride) {
+        const std::size_t b = m_leaf_begin[l], n_leaf = m_leaf_begin[l + 1] - b, j = (std::min)(per_leaf, n_leaf);
+        const double factor = double(n_leaf) / double(j) * double(leaf_stride);
+        for (std::size_t t = b; t < b + j; ++t) take(t, factor);
+      }
+    }
+  }
+
+  Sum_data m;
+  double m_H;                           // h^2 (2n+1)^2
+  Eigen::MatrixXf m_R;                  // the principal axes (columns)
+  std::vector<std::uint32_t> m_order;   // the samples in tree order
+  std::vector<float> m_rows;            // the rotated descriptors in tree order, row-major
+  std::vector<Vector3> m_points;        // the sample positions in tree order
+  std::vector<std::uint32_t> m_leaf_begin;  // the first position of every leaf, and N
+  std::vector<Node> m_nodes;
+  std::vector<float> m_mu, m_a;         // per node: mean, 1 / (H + 2 s_k^2)
+};
+
+// The sum that `prm` selects, over `d`.
+inline std::unique_ptr<Non_local_sum> make_non_local_sum(const Sum_data& d, const Parameters& prm)
+{
+  switch (prm.sum_policy()) {
+  case Sum::exact: return std::make_unique<Exact_sum>(d);
+  case Sum::indexed: return std::make_unique<Indexed_sum>(d, prm);
+  case Sum::clustered: return std::make_unique<Clustered_sum>(d);
+  }
+  return std::make_unique<Indexed_sum>(d, prm);
+}
+
+} // namespace internal
+} // namespace NLPSS
+} // namespace CGAL
+
+#endif
