@@ -34,10 +34,13 @@
 //                                  iterations 1..I (default 12,24,48, 3, 25); its normals
 //   density=R      non-uniform sampling, density R:1 along x (default 1: uniform)
 //   threads=T      TBB threads (default: all)
+//   edge_zone=W    facade: rms_edges over the samples within W (window widths) of a window edge
+//                  (default 0.2)
 //   eval=0         no ground-truth evaluation (throughput and memory runs; metrics are 0)
 //   seed=S exact_normals=1
 //   NLPSS keys (method nlpss): paper=1 (start from paper()) t0 t1 l n hf h alpha
-//                  est=disp|centre orient=grad|st two=H2FACTOR exact=0|1 K tail dim loo=0|1
+//                  est=disp|centre orient=grad|st two=H2FACTOR exact=0|1 sum=exact|indexed|clustered
+//                  K tail dim loo=0|1 cell=C (coarse cell in spacings; 0: S_t0 over the samples)
 //                  excl=L diag=1 tf=T (fallback scale in spacings; default automatic)
 #include <CGAL/APSS_surface_3.h>
 #include <CGAL/HPSS_surface_3.h>
@@ -217,7 +220,7 @@ static int run(int argc, char** argv)
               num("eval", 1) == 0 ? "no evaluation" : "distances absolute");
   if (mesh.name == "facade") {
     edge_zone.resize(N);
-    for (std::size_t i = 0; i < N; ++i) edge_zone[i] = facade_edge_distance(pts[i].first) <= 0.2;
+    for (std::size_t i = 0; i < N; ++i) edge_zone[i] = facade_edge_distance(pts[i].first) <= num("edge_zone", 0.2);
   }
   std::printf("case,method,role,params,rms,p95,normal_deg,seconds,rms_edges\n");
 
@@ -282,6 +285,14 @@ static int run(int argc, char** argv)
     if (kv.count("orient")) prm.orientation = kv["orient"] == "grad" ? CGAL::NLPSS::Orientation::gradient : CGAL::NLPSS::Orientation::structure_tensor;
     if (kv.count("two")) { prm.two_stage = true; prm.second_stage_h_factor = num("two", 0.5); }
     if (kv.count("exact")) prm.exact_sum = num("exact", 1) != 0;
+    if (kv.count("sum")) {
+      const std::string v = kv["sum"];
+      if (v == "exact") prm.sum = CGAL::NLPSS::Sum::exact;
+      else if (v == "indexed") prm.sum = CGAL::NLPSS::Sum::indexed;
+      else if (v == "clustered") prm.sum = CGAL::NLPSS::Sum::clustered;
+      else throw CGAL::NLPSS::Invalid_parameter("sum must be exact, indexed or clustered");
+    }
+    if (kv.count("cell")) prm.coarse_cell = CGAL::NLPSS::Length::spacings(num("cell", 0));
     if (kv.count("K")) prm.max_candidates = int(num("K", 512));
     if (kv.count("tail")) prm.tail_samples = int(num("tail", 2048));
     if (kv.count("dim")) prm.index_dimension = int(num("dim", 8));
