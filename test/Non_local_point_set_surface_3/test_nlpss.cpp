@@ -279,22 +279,100 @@ TEST(NLPSS, OutlierScoresFindInjectedOutliers)
   EXPECT_EQ(j, kept);
 }
 
-TEST(NLPSS, IndexedSumStaysCloseToExactSum)
+// The approximate sums against the exact one on 12 000 samples (more than the clustered sum's
+// exact and sampled budgets, 3072 + 4096 samples, so that its sampling is exercised).
+TEST(NLPSS, IndexedAndClusteredSumsStayCloseToExactSum)
 {
   const Mesh mesh = make_shape("dimpled_sphere");
   const Ground_truth gt(mesh);
-  const Point_list pts = sample(mesh, 10000, 0.005 * bbox_diagonal(mesh), 17);
+  const Point_list pts = sample(mesh, 12000, 0.005 * bbox_diagonal(mesh), 17);
   const auto samples = make_samples(pts);
   Parameters exact;
-  exact.exact_sum = true;
-  NLPSS a(samples, exact), b(samples, Parameters());
-  const auto pa = filtered(a), pb = filtered(b);
-  const double ra = gt.errors(as_points(pts, pa)).rms, rb = gt.errors(as_points(pts, pb)).rms;
-  double max_df = 0;
-  for (std::size_t i = 0; i < pa.size(); ++i) max_df = (std::max)(max_df, std::abs(a.non_local_displacement(i) - b.non_local_displacement(i)));
-  std::printf("indexed vs exact sum: RMS %.5g vs %.5g (%+.2f %%), max |f_NL difference| %.3g (%.3g s)\n", rb, ra,
-              100 * (rb / ra - 1), max_df, max_df / samples->average_spacing());
-  EXPECT_LT(rb, 1.03 * ra);
+  exact.sum = CGAL::NLPSS::Sum::exact;
+  NLPSS a(samples, exact);
+  const auto pa = filtered(a);
+  const double ra = gt.errors(as_points(pts, pa)).rms;
+  for (const auto policy : {CGAL::NLPSS::Sum::indexed, CGAL::NLPSS::Sum::clustered}) {
+    Parameters p;
+    p.sum = policy;
+    NLPSS b(samples, p);
+    const auto pb = filtered(b);
+    const double rb = gt.errors(as_points(pts, pb)).rms;
+    double mean_df = 0;
+    for (std::size_t i = 0; i < pa.size(); ++i) mean_df += std::abs(a.non_local_displacement(i) - b.non_local_displacement(i));
+    mean_df /= double(pa.size());
+    const char* name = policy == CGAL::NLPSS::Sum::indexed ? "indexed" : "clustered";
+    std::printf("%s vs exact sum: RMS %.5g vs %.5g (%+.2f %%), mean |f_NL difference| %.3g s\n", name, rb, ra,
+                100 * (rb / ra - 1), mean_df / samples->average_spacing());
+    EXPECT_LT(rb, 1.03 * ra) << name;
+    EXPECT_GT(rb, 0.97 * ra) << name;  // an approximation, not another estimator
+    EXPECT_LT(mean_df, 0.05 * samples->average_spacing()) << name;
+  }
+  Parameters legacy;
+  legacy.exact_sum = true;  // the compatibility alias
+  EXPECT_EQ(legacy.sum_policy(), CGAL::NLPSS::Sum::exact);
+}
+
+// The fits of a patch select their neighbours from one pool: the same neighbourhoods as the
+// kd-tree's, so the same values (up to the order of the sums).
+TEST(NLPSS, PooledNeighbourSearchGivesTheKdTreeFits)
+{
+  const Mesh mesh = make_shape("bumpy_sphere");
+  const Point_list pts = sample(mesh, 5000, 0.003 * bbox_diagonal(mesh), 5);
+  const auto samples = make_samples(pts);
+  const CGAL::APSS_surface_3<K> fine(samples, Length::spacings(3));
+  const double s = samples->average_spacing();
+  CGAL::NLPSS::internal::Neighbor_pool pool;
+  pool.center = samples->point(100);
+  pool.radius = 8 * s;
+  std::vector<CGAL::NLPSS::Neighbor> found;
+  samples->radius_search(pool.center, pool.radius, found);
+  for (const auto& f : found) pool.index.push_back(f.first);
+  int pooled = 0;
+  for (int k = 0; k < 200; ++k) {
+    const Vector3 x = pool.center + s * Vector3(std::sin(1.3 * k), std::cos(0.7 * k), std::sin(0.3 * k + 1)) * (0.05 * (k % 60));
+    const double plain = fine.evaluate(x).value;
+    double in_pool;
+    {
+      CGAL::NLPSS::internal::Fit_context guard(*samples, pool);
+      in_pool = fine.evaluate(x).value;
+    }
+    EXPECT_NEAR(in_pool, plain, 1e-12 * s) << k;
+    pooled += (x - pool.center).norm() + 3 * s <= pool.radius;
+  }
+  EXPECT_GT(pooled, 100);  // most fits came from the pool
+}
+
+// S_t0 over cell representatives: masses add up to the sample count, the representatives lie
+// among their samples, and the result stays close to S_t0 over the samples.
+TEST(NLPSS, CoarseSurfaceOverCellRepresentatives)
+{
+  const Mesh mesh = make_shape("dimpled_sphere");
+  const Ground_truth gt(mesh);
+  const Point_list pts = sample(mesh, 10000, 0.005 * bbox_diagonal(mesh), 3);
+  const auto samples = make_samples(pts);
+  const double s = samples->average_spacing(), cell = 3.75 * s;
+  const auto reps = CGAL::PSS_sample_set_3::cell_representatives(*samples, cell);
+  double mass = 0;
+  for (std::size_t i = 0; i < reps->size(); ++i) {
+    mass += reps->mass(i);
+    std::vector<CGAL::NLPSS::Neighbor> nb;
+    samples->radius_search(reps->point(i), std::sqrt(3.0) * cell, nb);
+    EXPECT_FALSE(nb.empty()) << i;
+  }
+  EXPECT_EQ(mass, double(samples->size()));
+  EXPECT_LT(reps->size(), samples->size() / 5);
+  Parameters p;
+  p.coarse_cell = Length::spacings(3.75);
+  NLPSS a(samples, Parameters()), b(samples, p);
+  EXPECT_LT(b.coarse_surface().samples().size(), samples->size() / 5);
+  const double ra = gt.errors(as_points(pts, filtered(a))).rms, rb = gt.errors(as_points(pts, filtered(b))).rms;
+  std::printf("coarse surface over %zu cell representatives: RMS %.5g (over the samples: %.5g, %+.2f %%)\n", reps->size(), rb,
+              ra, 100 * (rb / ra - 1));
+  EXPECT_LT(rb, 1.05 * ra);
+  Parameters bad;
+  bad.coarse_cell = Length::spacings(-1);
+  EXPECT_THROW(NLPSS(samples, bad), CGAL::NLPSS::Invalid_parameter);
 }
 
 TEST(NLPSS, RejectsBadParameters)
