@@ -28,6 +28,9 @@ endfunction()
 nlpss_test(test_local_models test_local_models.cpp LABELS core)
 nlpss_test(test_nlpss test_nlpss.cpp)
 nlpss_test(test_reconstruction test_reconstruction.cpp)
+# A CGAL user's path (issue 16): CGAL::Point_set_3 with extra properties, every free function
+# and the reconstruction, bit-for-bit against the std::vector path.
+nlpss_test(test_point_set_3 test_point_set_3.cpp)
 
 # Reliability (issue 8): the bad-input catalogue data/bad_input/ (doc/.../bad_input.md), the
 # 2 t0 bound with outliers, determinism across runs and threads; the driver on the catalogue.
