@@ -43,3 +43,12 @@ foreach(example nlpss_surface_reconstruction nlpss_surface_mesher nlpss_mesh_3)
                          FAIL_REGULAR_EXPRESSION " 0 faces")
   endif()
 endforeach()
+
+# A scan in a CGAL::Point_set_3: PLY in, outlier removal and filtering, PLY out with every
+# property kept (issue 16). Runs on its built-in scan in the test suite (label "examples").
+add_executable(nlpss_point_set_3 nlpss_point_set_3.cpp)
+target_link_libraries(nlpss_point_set_3 PRIVATE CGAL::Non_local_point_set_surface_3)
+if(BUILD_TESTING)
+  add_test(NAME example_nlpss_point_set_3 COMMAND nlpss_point_set_3 WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(example_nlpss_point_set_3 PROPERTIES LABELS examples TIMEOUT 300)
+endif()
