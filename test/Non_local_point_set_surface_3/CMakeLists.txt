@@ -22,7 +22,9 @@ function(nlpss_test name)
   if(T_LABELS)
     list(APPEND props LABELS "${T_LABELS}")
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
+  # NO_PRETTY_VALUES: the parameterised suites name their cases (INSTANTIATE_TEST_SUITE_P's 4th
+  # argument); without it CMake 3.25 appends "# GetParam() = 32-byte object <..>" to those names.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES ${props})
 endfunction()
 
 nlpss_test(test_local_models test_local_models.cpp LABELS core)

@@ -356,7 +356,14 @@ INSTANTIATE_TEST_SUITE_P(Shapes, NLPSS_accuracy,
                          // Guards a few percent above the measured ratios (0.92, 0.97, 1.18; see doc/.../nlpss.md).
                          ::testing::Values(Accuracy_case{"dimpled_sphere", 20000, 0.005, 0.97},
                                            Accuracy_case{"ridged_torus", 20000, 0.005, 1.02},
-                                           Accuracy_case{"bumpy_sphere", 20000, 0.01, 1.25}));
+                                           Accuracy_case{"bumpy_sphere", 20000, 0.01, 1.25}),
+                         [](const ::testing::TestParamInfo<Accuracy_case>& i) {  // e.g. ridged_torus_sigma_0_50pct
+                           char b[64];
+                           std::snprintf(b, sizeof b, "%s_sigma_%.2fpct", i.param.shape, 100 * i.param.sigma);
+                           std::string s = b;
+                           std::replace(s.begin(), s.end(), '.', '_');
+                           return s;
+                         });
 
 TEST(NLPSS, SmoothBlobBoilsDownToLocalModel)
 {
