@@ -171,9 +171,16 @@ public:
   */
   Sphere bounding_sphere() const
   {
-    const Vector3 c = 0.5 * (m->samples().bbox_min() + m->samples().bbox_max());
+    return Sphere(to_point(bounding_sphere_center()), FT(bounding_sphere_squared_radius()));
+  }
+  /// The centre and the squared radius of `bounding_sphere()` in double precision, whatever
+  /// the kernel's `FT` (the reconstruction functions take these, so that float data does not
+  /// round the meshers' domain).
+  Vector3 bounding_sphere_center() const { return 0.5 * (m->samples().bbox_min() + m->samples().bbox_max()); }
+  double bounding_sphere_squared_radius() const
+  {
     const double r = 0.5 * m->samples().bbox_diagonal() + closing_distance() + m->t0;
-    return Sphere(to_point(c), FT(r * r));
+    return r * r;
   }
 
   /*!
@@ -184,6 +191,8 @@ public:
   oriented normals).
   */
   Point get_inner_point() const { return to_point(m->inner); }
+  /// `get_inner_point()` in double precision.
+  const Vector3& inner_point() const { return m->inner; }
   /// f at `get_inner_point()` (negative).
   double inner_value() const { return m->inner_value; }
 

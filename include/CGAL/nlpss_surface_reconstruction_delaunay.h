@@ -274,12 +274,11 @@ bool mesh_implicit_function(const Function& f, PolygonMesh& out, const NP& np, d
   f.reset_number_of_evaluations();
   Oracle_function<Function> oracle{f, progress};
 
-  const auto sphere = f.bounding_sphere();
-  const Point inner = Point(CGAL::to_double(f.get_inner_point().x()), CGAL::to_double(f.get_inner_point().y()),
-                            CGAL::to_double(f.get_inner_point().z()));
-  const Point bc(CGAL::to_double(sphere.center().x()), CGAL::to_double(sphere.center().y()),
-                 CGAL::to_double(sphere.center().z()));
-  const double bR = std::sqrt(CGAL::to_double(sphere.squared_radius()));
+  // In double precision, not through the kernel's FT (float data would round them).
+  const Point inner(f.inner_point().x(), f.inner_point().y(), f.inner_point().z());
+  const Vector3 centre = f.bounding_sphere_center();
+  const Point bc(centre.x(), centre.y(), centre.z());
+  const double bR = std::sqrt(f.bounding_sphere_squared_radius());
 
   Tmp_mesh tmp;
   const auto t_mesh = std::chrono::steady_clock::now();
