@@ -33,6 +33,9 @@ nlpss_test(test_reconstruction test_reconstruction.cpp)
 # A CGAL user's path (issue 16): CGAL::Point_set_3 with extra properties, every free function
 # and the reconstruction, bit-for-bit against the std::vector path.
 nlpss_test(test_point_set_3 test_point_set_3.cpp)
+# The free functions, the operator, the implicit function and the reconstruction with Epeck and
+# Simple_cartesian<float>: the Epick results, bit-for-bit (rounded to float for float data).
+nlpss_test(test_kernels test_kernels.cpp)
 
 # Reliability (issue 8): the bad-input catalogue data/bad_input/ (doc/.../bad_input.md), the
 # 2 t0 bound with outliers, determinism across runs and threads; the driver on the catalogue.
