@@ -47,6 +47,22 @@ if(TARGET nlpss)
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_bad_input -P ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_bad_input.cmake)
   set_tests_properties(nlpss_cli_bad_input PROPERTIES LABELS cli TIMEOUT 300)
 endif()
+# The installed package (issue 16): `cmake --install` of this build into a scratch prefix, then a
+# separate project doing find_package(CGAL_Non_local_point_set_surface_3) there is built and run
+# (install/test_install.cmake). Needs the build done (the driver is installed too). Not when
+# this directory is configured on its own against an installed package.
+if(TARGET Non_local_point_set_surface_3)
+  set(driver OFF)
+  if(TARGET nlpss)
+    set(driver ON)
+  endif()
+  add_test(NAME nlpss_install
+           COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_test
+                   -DCONSUMER=${CMAKE_CURRENT_SOURCE_DIR}/install/consumer -DVERSION=${Non_local_point_set_surface_3_VERSION}
+                   -DGENERATOR=${CMAKE_GENERATOR} -DCXX=${CMAKE_CXX_COMPILER} -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+                   -DDRIVER=${driver} -P ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.cmake)
+  set_tests_properties(nlpss_install PROPERTIES LABELS install TIMEOUT 600)
+endif()
 option(NLPSS_BUILD_FUZZER "Build the libFuzzer target (clang only; see scripts/test.sh --fuzz)" OFF)
 if(NLPSS_BUILD_FUZZER)
   add_subdirectory(fuzz)
