@@ -1,25 +1,22 @@
 // Copyright (c) 2026 The NLPSS package authors.
 // SPDX-License-Identifier: GPL-3.0-or-later
 //
-// A CGAL user's path (issue 16, item 2): every free function of the package and the
-// reconstruction on a CGAL::Point_set_3 through `ps.parameters()`, the way CGAL users load
-// scans (`CGAL::IO::read_point_set`, its normal map, its extra properties). The results must be
+// A CGAL user's path (issue 16, item 2): every point set processing function of the package on
+// a CGAL::Point_set_3 through `ps.parameters()`, the way CGAL users load scans
+// (`CGAL::IO::read_point_set`, its normal map, its extra properties; the reconstruction on a
+// Point_set_3: Reconstruction.PointSet3LikeVector in test_reconstruction.cpp). The results must be
 // bit-for-bit those of the std::vector<std::pair<Point, Vector>> path on the same samples, and
 // the extra properties (an int and a float) must follow their points.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Point_set_3.h>
 #include <CGAL/Point_set_3/IO.h>
-#include <CGAL/Surface_mesh.h>
 #include <CGAL/nlpss_point_set_processing.h>
-#include <CGAL/nlpss_surface_reconstruction_delaunay.h>
 #include <CGAL/point_set_surface_projection.h>
 
 #include <gtest/gtest.h>
 #include <nlpss_test_shapes.h>
 
 #include <algorithm>
-#include <array>
-#include <cstdio>
 #include <sstream>
 #include <tuple>
 
@@ -34,7 +31,6 @@ using Pwn_list = std::vector<Pwn>;
 using NLPSS = CGAL::Non_local_point_set_surface_3<Kernel>;
 using CGAL::NLPSS::Length;
 using CGAL::NLPSS::Parameters;
-using Mesh = CGAL::Surface_mesh<P>;
 using Tag = CGAL::Parallel_if_available_tag;
 
 auto pwn_np()
@@ -341,71 +337,4 @@ TEST(Point_set_3, PlyRoundTripKeepsProperties)
   ASSERT_TRUE(CGAL::nlpss_smooth_point_set<Tag>(v, Parameters(), pwn_np()));
   EXPECT_EQ(differences(back, v), 0u);
   expect_properties(back, iota_labels(v.size()));
-}
-
-// nlpss_surface_reconstruction_delaunay on a point set with `ps.parameters()` (CGAL's named
-// parameters chain after it: `random_seed`): the mesh of the vector path. The package's own
-// parameters must start a chain, then `point_map(ps.point_map()).normal_map(ps.normal_map())`:
-// the Mesh_3 variant that way. point_set_surface_reconstruction_delaunay on a local model built
-// from the point set: the mesh of the one built from the vector.
-TEST(Point_set_3, Reconstruction)
-{
-  const nlpss_test::Mesh shape = nlpss_test::make_shape("sphere");
-  const nlpss_test::Point_list s = nlpss_test::sample(shape, 1500, 0.005 * nlpss_test::bbox_diagonal(shape), 3);
-  Pwn_list v;
-  for (const auto& p : s) v.emplace_back(P(p.first.x(), p.first.y(), p.first.z()), V(p.second.x(), p.second.y(), p.second.z()));
-  const Point_set ps = make_point_set(v);
-  Parameters fast;  // a small t0 and the interpolated evaluation: seconds of meshing
-  fast.t0 = Length::spacings(8);
-  fast.t1 = Length::spacings(2);
-  fast.evaluation = CGAL::NLPSS::Evaluation::interpolated;
-  namespace NP = CGAL::NLPSS::parameters;
-
-  // The same triangles (the output order follows the mesher's memory addresses).
-  auto triangles = [](const Mesh& m) {
-    std::vector<std::array<P, 3>> t;
-    for (const auto f : faces(m)) {
-      std::array<P, 3> a;
-      std::size_t k = 0;
-      for (const auto vi : vertices_around_face(m.halfedge(f), m)) a[k++ % 3] = m.point(vi);
-      std::rotate(a.begin(), std::min_element(a.begin(), a.end()), a.end());
-      t.push_back(a);
-    }
-    std::sort(t.begin(), t.end());
-    return t;
-  };
-  auto off_sphere = [](const Mesh& m) {
-    double worst = 0;
-    for (const auto vi : vertices(m)) worst = (std::max)(worst, std::abs(std::sqrt((m.point(vi) - CGAL::ORIGIN).squared_length()) - 1));
-    return worst;
-  };
-  auto expect_sphere = [&](const Mesh& m) {
-    EXPECT_GT(m.number_of_faces(), 300u);
-    EXPECT_TRUE(CGAL::is_closed(m));
-    EXPECT_LT(off_sphere(m), 0.02);
-  };
-
-  Mesh m_ps, m_v;
-  ASSERT_TRUE(CGAL::nlpss_surface_reconstruction_delaunay(ps, m_ps, ps.parameters().random_seed(1), fast));
-  CGAL::NLPSS::Reconstruction_report rep;
-  ASSERT_TRUE(CGAL::nlpss_surface_reconstruction_delaunay(
-      v, m_v, NP::report(&rep).point_map(CGAL::First_of_pair_property_map<Pwn>()).normal_map(CGAL::Second_of_pair_property_map<Pwn>()).random_seed(1), fast));
-  std::printf("NLPSS Surface_mesher: %zu faces, build %.2f s, meshing %.2f s\n", rep.number_of_faces, rep.build_seconds, rep.mesh_seconds);
-  expect_sphere(m_ps);
-  EXPECT_TRUE(triangles(m_ps) == triangles(m_v));
-
-  Mesh m3;
-  ASSERT_TRUE(CGAL::nlpss_surface_reconstruction_mesh_3(
-      ps, m3, NP::facet_radius(5.0).report(&rep).point_map(ps.point_map()).normal_map(ps.normal_map()), fast));
-  std::printf("NLPSS Mesh_3: %zu faces, build %.2f s, meshing %.2f s\n", rep.number_of_faces, rep.build_seconds, rep.mesh_seconds);
-  EXPECT_EQ(rep.mesher, CGAL::NLPSS::Mesher::mesh_3);
-  expect_sphere(m3);  // parallel Mesh_3 is not deterministic across runs
-
-  const CGAL::APSS_surface_3<Kernel> apss_ps(ps, Length::spacings(6), ps.parameters()), apss_v(v, Length::spacings(6), pwn_np());
-  Mesh a, b;
-  ASSERT_TRUE(CGAL::point_set_surface_reconstruction_delaunay(apss_ps, a, NP::report(&rep).random_seed(1)));
-  std::printf("APSS Surface_mesher: %zu faces, meshing %.2f s\n", rep.number_of_faces, rep.mesh_seconds);
-  ASSERT_TRUE(CGAL::point_set_surface_reconstruction_delaunay(apss_v, b, CGAL::parameters::random_seed(1)));
-  expect_sphere(a);
-  EXPECT_TRUE(triangles(a) == triangles(b));
 }

@@ -8,6 +8,7 @@
 #include <CGAL/APSS_surface_3.h>
 #include <CGAL/Non_local_point_set_surface_3.h>
 
+#include <CGAL/Point_set_3.h>
 #include <CGAL/Polyhedron_3.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
@@ -77,6 +78,22 @@ std::vector<K::Triangle_3> triangles_of(const FG& g)
     for (auto v : vertices_around_face(halfedge(f, g), g)) p.push_back(get(CGAL::vertex_point, g, v));
     t.emplace_back(p[0], p[1], p[2]);
   }
+  return t;
+}
+
+// The triangles rotated to start at their smallest vertex (which keeps the orientation) and
+// sorted: equal for two meshes with the same faces in any order (the output order of the
+// meshers follows memory addresses).
+template <class FG>
+std::vector<std::array<Point, 3>> sorted_triangles(const FG& g)
+{
+  std::vector<std::array<Point, 3>> t;
+  for (const auto& tr : triangles_of(g)) {
+    std::array<Point, 3> a = {tr[0], tr[1], tr[2]};
+    std::rotate(a.begin(), std::min_element(a.begin(), a.end()), a.end());
+    t.push_back(a);
+  }
+  std::sort(t.begin(), t.end());
   return t;
 }
 
@@ -470,19 +487,63 @@ TEST(Reconstruction, SurfaceMesherDeterministicWithSeed)
   ASSERT_TRUE(CGAL::point_set_surface_reconstruction_delaunay(f, b, NP::facet_radius(6.0).random_seed(42)));
   ASSERT_EQ(num_vertices(a), num_vertices(b));
   ASSERT_EQ(num_faces(a), num_faces(b));
-  // The same vertices (the order of the output may differ: the mesher's containers are
-  // ordered by memory addresses) and the same triangles.
-  auto sorted_triangles = [](const SM& m) {
-    std::vector<std::array<Point, 3>> t;
-    for (const auto& tr : triangles_of(m)) {
-      std::array<Point, 3> a = {tr[0], tr[1], tr[2]};
-      std::rotate(a.begin(), std::min_element(a.begin(), a.end()), a.end());  // keeps the orientation
-      t.push_back(a);
-    }
-    std::sort(t.begin(), t.end());
-    return t;
-  };
+  // The same vertices and the same triangles.
   EXPECT_TRUE(sorted_triangles(a) == sorted_triangles(b));
+}
+
+// On a CGAL::Point_set_3 (issue 16), with an extra property: nlpss_surface_reconstruction_delaunay
+// with `ps.parameters()` (CGAL's named parameters chain after it: `random_seed`) gives the mesh
+// of the vector path. The package's parameters must start a chain, then
+// `point_map(ps.point_map()).normal_map(ps.normal_map())`: the Mesh_3 variant that way (checked
+// against the truth only: parallel Mesh_3 is not deterministic across runs).
+// point_set_surface_reconstruction_delaunay on a local model built from the point set gives the
+// mesh of the one built from the vector.
+TEST(Reconstruction, PointSet3LikeVector)
+{
+  const Input in = make_input("sphere", 1500);
+  CGAL::Point_set_3<Point, Vector> ps(true);
+  auto label = ps.add_property_map<int>("label", -1).first;
+  for (std::size_t i = 0; i < in.points.size(); ++i) label[*ps.insert(in.points[i].first, in.points[i].second)] = int(i);
+  CGAL::NLPSS::Parameters fast;  // a small t0 and the interpolated evaluation: seconds of meshing
+  fast.t0 = Length::spacings(8);
+  fast.t1 = Length::spacings(2);
+  fast.evaluation = CGAL::NLPSS::Evaluation::interpolated;
+
+  SM m_ps, m_v;
+  ASSERT_TRUE(CGAL::nlpss_surface_reconstruction_delaunay(ps, m_ps, ps.parameters().random_seed(1), fast));
+  Reconstruction_report rep;
+  ASSERT_TRUE(CGAL::nlpss_surface_reconstruction_delaunay(
+      in.points, m_v, NP::report(&rep).point_map(point_map()).normal_map(normal_map()).random_seed(1), fast));
+  const Mesh_errors e = compare(m_ps, in);
+  print("sphere NLPSS Point_set_3", rep, e);
+  expect_closed_manifold(m_ps, 2);
+  EXPECT_LE(e.hausdorff, 0.01);
+  EXPECT_TRUE(sorted_triangles(m_ps) == sorted_triangles(m_v));
+
+  SM m3;
+  ASSERT_TRUE(CGAL::nlpss_surface_reconstruction_mesh_3(
+      ps, m3, NP::facet_radius(5.0).report(&rep).point_map(ps.point_map()).normal_map(ps.normal_map()), fast));
+  const Mesh_errors e3 = compare(m3, in);
+  print("sphere NLPSS Mesh_3 Point_set_3", rep, e3);
+  EXPECT_EQ(rep.mesher, Mesher::mesh_3);
+  expect_closed_manifold(m3, 2);
+  EXPECT_LE(e3.hausdorff, 0.01);
+
+  const APSS apss_ps(ps, Length::spacings(6), ps.parameters()), apss_v(in.samples, Length::spacings(6));
+  SM a, b;
+  ASSERT_TRUE(CGAL::point_set_surface_reconstruction_delaunay(apss_ps, a, CGAL::parameters::random_seed(1)));
+  ASSERT_TRUE(CGAL::point_set_surface_reconstruction_delaunay(apss_v, b, CGAL::parameters::random_seed(1)));
+  EXPECT_GT(num_faces(a), 300u);
+  EXPECT_TRUE(sorted_triangles(a) == sorted_triangles(b));
+
+  // The point set is left as it was: its points, normals and labels.
+  ASSERT_EQ(ps.size(), in.points.size());
+  std::size_t changed = 0, k = 0;
+  for (const auto i : ps) {
+    changed += !(ps.point(i) == in.points[k].first) || !(ps.normal(i) == in.points[k].second) || label[i] != int(k);
+    ++k;
+  }
+  EXPECT_EQ(changed, 0u);
 }
 
 TEST(Reconstruction, CancellationBothMeshers)
