@@ -159,6 +159,22 @@ TEST(Point_set_3, SmoothWithItsParametersMatchesVectorPath)
   expect_properties(ps, iota_labels(input().size()));
 }
 
+// The one-call enhancement (the operator built inside) with a number and `ps.parameters()`.
+TEST(Point_set_3, EnhanceWithItsParametersMatchesVectorPath)
+{
+  Point_set ps = make_point_set(input());
+  Pwn_list v = input();
+  const auto r_ps = CGAL::nlpss_enhance_point_set<Tag>(ps, Parameters(), 2.0, ps.parameters());
+  const auto r_v = CGAL::nlpss_enhance_point_set<Tag>(v, Parameters(), 2.0, pwn_np());
+  ASSERT_TRUE(r_ps);
+  ASSERT_TRUE(r_v);
+  EXPECT_EQ(r_ps.moved, r_v.moved);
+  EXPECT_EQ(r_ps.held_back(), r_v.held_back());
+  EXPECT_GT(moved(ps, input()), 9 * input().size() / 10);
+  EXPECT_EQ(differences(ps, v), 0u);
+  expect_properties(ps, iota_labels(input().size()));
+}
+
 // An operator built from the point set (range constructor), reused for filtering and for
 // enhancement with a number and with a per-point beta stored as a property of the point set.
 TEST(Point_set_3, OperatorFromPointSetFilterAndEnhance)
