@@ -55,7 +55,7 @@ if [ "$SANITIZE" = 1 ]; then
   cmake -S . -B "$BUILD-sanitize" -DCMAKE_BUILD_TYPE=Debug -DBUILD_TESTING=ON -DNLPSS_BUILD_BENCHMARKS=OFF \
         -DNLPSS_BUILD_EXAMPLES=OFF -DNLPSS_SANITIZE=ON -DCMAKE_CXX_FLAGS="$SAN -O1" \
         -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined"
-  cmake --build "$BUILD-sanitize" -j "$JOBS" --target test_local_models test_reliability
+  cmake --build "$BUILD-sanitize" -j "$JOBS" --target test_local_models test_reliability test_point_set_3
   (cd "$BUILD-sanitize" && ctest --output-on-failure -j "$JOBS" -L core -E '^(AllModels\.DenoiseNoisySphereAndTorus|BadInput\.MergedRangeScansMoveAtMostT0)$' --no-tests=error)
   echo "scripts/test.sh: sanitizer build and core tests passed in ${SECONDS} s"
 fi

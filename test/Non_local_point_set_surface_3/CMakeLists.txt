@@ -33,7 +33,7 @@ nlpss_test(test_reconstruction test_reconstruction.cpp)
 # A CGAL user's path (issue 16): CGAL::Point_set_3 with extra properties through every point set
 # processing function, bit-for-bit against the std::vector path (the reconstruction on a
 # Point_set_3 is in test_reconstruction).
-nlpss_test(test_point_set_3 test_point_set_3.cpp)
+nlpss_test(test_point_set_3 test_point_set_3.cpp LABELS core)
 # The free functions, the operator, the implicit function and the reconstruction with Epeck and
 # Simple_cartesian<float>: the Epick results, bit-for-bit (rounded to float for float data).
 nlpss_test(test_kernels test_kernels.cpp)

@@ -39,15 +39,15 @@ auto pwn_np()
       .normal_map(CGAL::Second_of_pair_property_map<Pwn>());
 }
 
-constexpr std::size_t number_of_outliers = 20;
+constexpr std::size_t number_of_outliers = 10;
 
-// 2000 noisy samples of the bumpy sphere (sigma 0.5% of the diagonal, jet normals), then 20
-// outliers: every 100th sample pushed 0.2 (about 3 spacings) along its normal.
+// 1000 noisy samples of the bumpy sphere (sigma 0.5% of the diagonal, jet normals), then 10
+// outliers: every 100th sample pushed 0.2 (about 2 spacings) along its normal.
 const Pwn_list& input()
 {
   static const Pwn_list points = [] {
     const nlpss_test::Mesh shape = nlpss_test::make_shape("bumpy_sphere");
-    const nlpss_test::Point_list s = nlpss_test::sample(shape, 2000, 0.005 * nlpss_test::bbox_diagonal(shape), 7);
+    const nlpss_test::Point_list s = nlpss_test::sample(shape, 1000, 0.005 * nlpss_test::bbox_diagonal(shape), 7);
     Pwn_list v;
     for (const auto& p : s) v.emplace_back(P(p.first.x(), p.first.y(), p.first.z()), V(p.second.x(), p.second.y(), p.second.z()));
     for (std::size_t k = 0; k < number_of_outliers; ++k) {
