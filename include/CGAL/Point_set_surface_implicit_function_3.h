@@ -184,10 +184,10 @@ public:
   {
     return Sphere(to_point(bounding_sphere_center()), FT(bounding_sphere_squared_radius()));
   }
-  /// The centre and the squared radius of `bounding_sphere()` in double precision, whatever
-  /// the kernel's `FT` (the reconstruction functions take these, so that float data does not
-  /// round the meshers' domain).
+  /// The centre of `bounding_sphere()` in double precision, whatever the kernel's `FT` (the
+  /// reconstruction functions take it, so that float data does not round the meshers' domain).
   Vector3 bounding_sphere_center() const { return 0.5 * (m->samples().bbox_min() + m->samples().bbox_max()); }
+  /// The squared radius of `bounding_sphere()` in double precision.
   double bounding_sphere_squared_radius() const
   {
     const double r = 0.5 * m->samples().bbox_diagonal() + closing_distance() + m->t0;
