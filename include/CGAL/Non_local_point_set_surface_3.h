@@ -348,7 +348,12 @@ private:
       alpha = p.alpha;
       interpolated = p.evaluation == NLPSS::Evaluation::interpolated;
       exclusion = p.exclusion_radius ? p.exclusion_radius->resolve(sp) : fine.scale() + patches.side() / std::sqrt(2.0);
+      coarse.set_projection_tolerance(projection_tolerance * coarse.scale());
     }
+    // Pi^t0 and the fallback's projections to 1e-5 of their scale (4 iterations instead of 6
+    // on noisy input; the projection converges linearly, about 25 times closer per
+    // iteration): far below the noise and the detail.
+    static constexpr double projection_tolerance = 1e-5;
 
     NLPSS::internal::Sum_data sum_data(const std::vector<float>& D, double ih2) const
     {
@@ -381,13 +386,16 @@ private:
             disp[i] = (S.point(i) - c.point).dot(c.normal);  // eq. (4)
             // Leave-one-out patch values: with p_i inside its own S_t1 fits, descriptors
             // similar to D_i would select samples whose displacement noise resembles p_i's
-            // and the non-local mean would reproduce the noise.
+            // and the non-local mean would reproduce the noise. The coarse primitive that the
+            // values are relative to is fitted without p_i as well (with p_i, reusing the
+            // projection's last fit: RMS +4.4 % on the dimpled sphere at 50k), while Pi^t0(p_i)
+            // keeps p_i (projected without it: +2.5 %).
             typename LocalModel::Leave_out guard(S, prm.leave_one_out ? i : std::size_t(-1));
             patches.compute(c.point, c.normal, &desc[i], N);
             const int centre = P / 2;
             value[i] = prm.estimator == NLPSS::Estimator::displacement ? disp[i] : -double(desc[std::size_t(centre) * N + i]);
           },
-          NLPSS::internal::sub_callback(cb, 0, f_base));
+          NLPSS::internal::sub_callback(cb, 0, f_base), &S.spatial_order());
       if (!ok) throw NLPSS::Operation_cancelled();
       select_fallback();
       if (cb && !cb(f_scale)) throw NLPSS::Operation_cancelled();
@@ -409,7 +417,7 @@ private:
               stage1->mean_descriptor(q.data(), base[i], out.data());
               for (int k = 0; k < P; ++k) desc2[std::size_t(k) * N + i] = out[k];
             },
-            NLPSS::internal::sub_callback(cb, f_scale, f_two));
+            NLPSS::internal::sub_callback(cb, f_scale, f_two), stage1->query_order());
         if (!ok2) throw NLPSS::Operation_cancelled();
         stage2 = NLPSS::internal::make_non_local_sum(sum_data(desc2, inv_h2_second), prm);
       }
@@ -434,7 +442,7 @@ private:
               result_n[i] = blend_normals(lambda[i], base_n[i], f.normal);
             }
           },
-          NLPSS::internal::sub_callback(cb, f_two, 1.0));
+          NLPSS::internal::sub_callback(cb, f_two, 1.0), (prm.two_stage ? stage2 : stage1)->query_order());
       if (!ok3) throw NLPSS::Operation_cancelled();
       if (interpolated) {
         height.resize(N);
@@ -474,6 +482,7 @@ private:
       for (std::size_t i : queries) { qb.push_back(base[i]); qn.push_back(base_n[i]); }
       fallback_selection = NLPSS::internal::select_scale<ConcurrencyTag>(fine, candidates, queries, qb, qn, normals);
       fallback = fine.at_scale(NLPSS::Length::absolute(fallback_selection.scale));
+      fallback.set_projection_tolerance(projection_tolerance * fallback.scale());
     }
 
     // lambda = W / (W + alpha M), M the fallback kernel's mass at c (paper section III.C).

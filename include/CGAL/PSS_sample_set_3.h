@@ -160,6 +160,9 @@ public:
   /// The mass of sample `i`: 1, but for cell representatives (see `cell_representatives()`).
   double mass(std::size_t i) const { return m_mass.empty() ? 1.0 : m_mass[i]; }
 
+  /// The sample indices in a spatially coherent order (a Morton curve): loops over the
+  /// samples in this order reuse the neighbourhoods of their predecessors from the caches.
+  const std::vector<std::uint32_t>& spatial_order() const { return m_spatial_order; }
   /// The average spacing `s` (see the class documentation), the unit of all scales.
   double average_spacing() const { return m_spacing; }
   /// Length of the diagonal of the axis-aligned bounding box.
@@ -255,6 +258,7 @@ private:
     m_adaptor.pts = &m_points;
     m_tree.reset(new Tree(3, m_adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10)));
     m_tree->buildIndex();
+    init_spatial_order();
 
     // The package's length unit, computed by CGAL itself so the definition is CGAL's exactly.
     using K = Simple_cartesian<double>;
@@ -266,7 +270,32 @@ private:
       throw Invalid_point_set("the average spacing is zero: most samples are duplicated");
   }
 
+  // 21 bits per axis of the position in the bounding box, interleaved.
+  void init_spatial_order()
+  {
+    auto spread = [](std::uint64_t v) {  // bit i to bit 3i
+      v &= 0x1fffff;
+      v = (v | v << 32) & 0x1f00000000ffffULL;
+      v = (v | v << 16) & 0x1f0000ff0000ffULL;
+      v = (v | v << 8) & 0x100f00f00f00f00fULL;
+      v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+      v = (v | v << 2) & 0x1249249249249249ULL;
+      return v;
+    };
+    const Vector3 ext = (m_max - m_min).cwiseMax(Vector3::Constant(1e-300));
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> key(m_points.size());
+    for (std::size_t i = 0; i < m_points.size(); ++i) {
+      const Vector3 u = (m_points[i] - m_min).cwiseQuotient(ext) * 2097151.0;
+      key[i] = {spread(std::uint64_t(u.x())) | spread(std::uint64_t(u.y())) << 1 | spread(std::uint64_t(u.z())) << 2,
+                std::uint32_t(i)};
+    }
+    std::sort(key.begin(), key.end());
+    m_spatial_order.resize(key.size());
+    for (std::size_t i = 0; i < key.size(); ++i) m_spatial_order[i] = key[i].second;
+  }
+
   std::vector<Vector3> m_points, m_normals;
+  std::vector<std::uint32_t> m_spatial_order;
   std::vector<double> m_mass;  // empty: all 1
   Vector3 m_min, m_max, m_centroid;
   double m_spacing = 0;

@@ -65,8 +65,9 @@ enum class Sum {
   /// A tree of descriptor clusters guided by a Gaussian model of each: the samples of the
   /// clusters that carry most of the weight exactly, a weight-proportional systematic sample
   /// of the others (unbiased); a bounded cost per evaluation, whatever the number of samples.
-  /// Measured at 20k samples, sigma 0.5 %: RMS within 0.4 % of `exact` (dimpled sphere,
-  /// ridged torus, blob).
+  /// Measured at 50k samples, sigma 0.5 %: RMS +0.3 % against `exact` on the dimpled sphere,
+  /// +0.02 % on the ridged torus, +2.7 % on the blob (where every patch is alike; `indexed`
+  /// +1.7 %).
   clustered
 };
 

@@ -8,8 +8,9 @@
 // not increase distances, so the nearest candidates in the projected space are a superset
 // filter that the full distance then ranks exactly.
 
+#include <CGAL/NLPSS/internal/Descriptor_space.h>
+
 #include <Eigen/Core>
-#include <Eigen/Eigenvalues>
 #include <nanoflann.hpp>
 
 #include <algorithm>
@@ -28,22 +29,9 @@ public:
   void build(const std::vector<float>& D, std::size_t N, int P, int dim)
   {
     m_N = N; m_P = P; m_dim = (std::min)(dim, P);
-    // PCA on a deterministic subsample.
-    const std::size_t stride = (std::max<std::size_t>)(1, N / 20000);
-    Eigen::VectorXd mean = Eigen::VectorXd::Zero(P);
-    std::size_t count = 0;
-    for (std::size_t i = 0; i < N; i += stride, ++count)
-      for (int k = 0; k < P; ++k) mean[k] += D[std::size_t(k) * N + i];
-    mean /= double(count);
-    Eigen::MatrixXd C = Eigen::MatrixXd::Zero(P, P);
-    Eigen::VectorXd x(P);
-    for (std::size_t i = 0; i < N; i += stride) {
-      for (int k = 0; k < P; ++k) x[k] = D[std::size_t(k) * N + i] - mean[k];
-      C.noalias() += x * x.transpose();
-    }
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(C);
-    m_basis = eig.eigenvectors().rightCols(m_dim).cast<float>();  // largest variances
-    m_mean = mean.cast<float>();
+    const Descriptor_axes ax = principal_axes(D, N, P);
+    m_basis = ax.axes.leftCols(m_dim);  // largest variances
+    m_mean = ax.mean;
     m_reduced.resize(N * m_dim);
     Eigen::VectorXf xf(P);
     for (std::size_t i = 0; i < N; ++i) {

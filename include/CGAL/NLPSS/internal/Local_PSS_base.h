@@ -207,21 +207,28 @@ public:
       }
     };
     search(r);
-    double dk2 = 0;
-    if (found.size() >= m_k) {
-      dist.resize(found.size());
-      for (std::size_t i = 0; i < found.size(); ++i) dist[i] = found[i].second;
-      std::nth_element(dist.begin(), dist.begin() + (m_k - 1), dist.end());
-      dk2 = dist[m_k - 1];
-    } else {
-      S.k_nearest(q, m_k, found);
-      dk2 = found.back().second;
-    }
-    const double grown = 1.5 * std::sqrt(dk2);
-    if (grown > r) {
-      r = grown;
-      nb.flags |= SUPPORT_GROWN;
-      search(r);
+    // The support grows only if fewer than k samples lie within t / 1.5: counting them is
+    // enough (the coarse fits have hundreds of neighbours, selecting the k-th costs more).
+    const double no_growth2 = r * r / 2.25;
+    std::size_t close = 0;
+    for (const auto& a : found) close += a.second <= no_growth2;
+    if (close < m_k) {
+      double dk2 = 0;
+      if (found.size() >= m_k) {
+        dist.resize(found.size());
+        for (std::size_t i = 0; i < found.size(); ++i) dist[i] = found[i].second;
+        std::nth_element(dist.begin(), dist.begin() + (m_k - 1), dist.end());
+        dk2 = dist[m_k - 1];
+      } else {
+        S.k_nearest(q, m_k, found);
+        dk2 = found.back().second;
+      }
+      const double grown = 1.5 * std::sqrt(dk2);
+      if (grown > r) {
+        r = grown;
+        nb.flags |= SUPPORT_GROWN;
+        search(r);
+      }
     }
     const std::uint32_t skip = view.left_out;
     if (skip != std::uint32_t(-1))

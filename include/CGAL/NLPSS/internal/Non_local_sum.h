@@ -16,6 +16,7 @@
 
 #include <CGAL/NLPSS/parameters.h>
 #include <CGAL/NLPSS/internal/Descriptor_index.h>
+#include <CGAL/NLPSS/internal/Descriptor_space.h>
 #include <CGAL/PSS_sample_set_3.h>
 
 #include <Eigen/Core>
@@ -75,6 +76,9 @@ public:
   virtual Weighted_sum sum(const float* q, const Vector3& c) const = 0;
   // The weighted mean of the descriptors, written to out (q itself where no weight).
   virtual void mean_descriptor(const float* q, const Vector3& c, float* out) const = 0;
+  // An order of the samples in which queries by their own descriptors touch the same memory
+  // one after the other (null: any order).
+  virtual const std::vector<std::uint32_t>* query_order() const { return nullptr; }
 };
 
 // Every sample; the distance loop runs over the structure-of-arrays layout (vectorised).
@@ -159,11 +163,11 @@ class Indexed_sum : public Non_local_sum
 {
 public:
   Indexed_sum(const Sum_data& d, const Parameters& prm)
-    : m(d), m_K(std::size_t(prm.max_candidates)), m_tail(std::size_t(prm.tail_samples))
+    : m(d), m_PP(padded_size(d.P)), m_K(std::size_t(prm.max_candidates)), m_tail(std::size_t(prm.tail_samples))
   {
-    m_rows.resize(std::size_t(m.P) * m.N);
+    m_rows.assign(std::size_t(m_PP) * m.N, 0.f);
     for (std::size_t i = 0; i < m.N; ++i)
-      for (int k = 0; k < m.P; ++k) m_rows[i * m.P + k] = (*m.descriptors)[std::size_t(k) * m.N + i];
+      for (int k = 0; k < m.P; ++k) m_rows[i * m_PP + k] = (*m.descriptors)[std::size_t(k) * m.N + i];
     m_index.build(*m.descriptors, m.N, m.P, prm.index_dimension);
   }
 
@@ -188,7 +192,7 @@ public:
     for (std::size_t a = 0; a < cand.size(); ++a) {
       if (ws[a] == 0) continue;
       sw += ws[a];
-      const float* r = &m_rows[std::size_t(cand[a]) * P];
+      const float* r = &m_rows[std::size_t(cand[a]) * m_PP];
       for (int k = 0; k < P; ++k) acc[k] += ws[a] * r[k];
     }
     for (int k = 0; k < P; ++k) out[k] = sw > 0 ? float(acc[k] / sw) : q[k];
@@ -200,12 +204,13 @@ private:
     const double inv_h2 = m.inv_h2;
     const std::size_t N = m.N;
     const int P = m.P;
+    thread_local std::vector<float> qp, qr;  // the query and its rotation, padded
+    qp.assign(m_PP, 0.f);
+    std::copy_n(q, P, qp.begin());
+    if (m.rotations) { qr.assign(m_PP, 0.f); std::reverse_copy(q, q + P, qr.begin()); }
     m_index.candidates(q, m_K, cand);
     if (m.rotations) {
-      thread_local std::vector<float> qr;
       thread_local std::vector<std::uint32_t> c2;
-      qr.assign(q, q + P);
-      std::reverse(qr.begin(), qr.end());
       m_index.candidates(qr.data(), m_K, c2);
       cand.insert(cand.end(), c2.begin(), c2.end());
     }
@@ -232,13 +237,7 @@ private:
     for (std::size_t a = 0; a < cand.size(); ++a) {
       const std::uint32_t j = cand[a];
       if (ex2 > 0 && (m.samples->point(j) - c).squaredNorm() < ex2) { w[a] = 0; continue; }
-      const float* r = &m_rows[std::size_t(j) * P];
-      float d2 = 0, d2r = 0;
-      for (int k = 0; k < P; ++k) { const float e = r[k] - q[k]; d2 += e * e; }
-      if (m.rotations) {
-        for (int k = 0; k < P; ++k) { const float e = r[k] - q[P - 1 - k]; d2r += e * e; }
-        d2 = (std::min)(d2, d2r);
-      }
+      const float d2 = squared_distance(&m_rows[std::size_t(j) * m_PP], qp.data(), m.rotations ? qr.data() : nullptr, m_PP);
       const double e = double(d2) * scale;
       w[a] = e < 40 ? std::exp(-e) : 0.0;  // eq. (9)
       if (a >= n_near) w[a] *= double(stride);
@@ -246,8 +245,9 @@ private:
   }
 
   Sum_data m;
+  int m_PP;                   // the padded row length
   std::size_t m_K, m_tail;
-  std::vector<float> m_rows;  // the descriptors row-major
+  std::vector<float> m_rows;  // the descriptors row-major, padded
   Descriptor_index m_index;
 };
 
@@ -279,20 +279,8 @@ public:
   {
     const std::size_t N = m.N;
     const int P = m.P;
-    // Principal axes, from a deterministic subsample.
-    const std::size_t stride = (std::max<std::size_t>)(1, N / 20000);
-    Eigen::VectorXd mean = Eigen::VectorXd::Zero(P), x(P);
-    std::size_t count = 0;
-    for (std::size_t i = 0; i < N; i += stride, ++count)
-      for (int k = 0; k < P; ++k) mean[k] += m.column(k)[i];
-    mean /= double((std::max<std::size_t>)(count, 1));
-    Eigen::MatrixXd C = Eigen::MatrixXd::Zero(P, P);
-    for (std::size_t i = 0; i < N; i += stride) {
-      for (int k = 0; k < P; ++k) x[k] = m.column(k)[i] - mean[k];
-      C.noalias() += x * x.transpose();
-    }
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(C);
-    m_R = eig.eigenvectors().rowwise().reverse().cast<float>();  // largest variance first
+    m_PP = padded_size(P);
+    m_R = principal_axes(*m.descriptors, N, P).axes;
     std::vector<float> Y(N * P);
     Eigen::VectorXf xf(P);
     for (std::size_t i = 0; i < N; ++i) {
@@ -311,10 +299,10 @@ public:
         const std::uint32_t e = *std::upper_bound(m_leaf_begin.begin(), m_leaf_begin.end(), b);
         std::shuffle(m_order.begin() + b, m_order.begin() + e, rng);
       }
-    m_rows.resize(N * P);
+    m_rows.assign(N * m_PP, 0.f);
     m_points.resize(N);
     for (std::size_t t = 0; t < N; ++t) {
-      std::copy_n(&Y[std::size_t(m_order[t]) * P], P, &m_rows[t * P]);
+      std::copy_n(&Y[std::size_t(m_order[t]) * P], P, &m_rows[t * m_PP]);
       m_points[t] = m.samples->point(m_order[t]);
     }
   }
@@ -326,6 +314,8 @@ public:
     return s;
   }
 
+  const std::vector<std::uint32_t>* query_order() const override { return &m_order; }
+
   void mean_descriptor(const float* q, const Vector3& c, float* out) const override
   {
     thread_local Eigen::VectorXd acc;
@@ -334,7 +324,7 @@ public:
     double sw = 0;
     run(q, c, [&](std::size_t t, double w) {
       sw += w;
-      const float* r = &m_rows[t * P];
+      const float* r = &m_rows[t * m_PP];
       for (int k = 0; k < P; ++k) acc[k] += w * r[k];
     });
     if (!(sw > 0)) { std::copy_n(q, P, out); return; }
@@ -358,8 +348,8 @@ private:
     const int P = m.P;
     const std::int32_t id = std::int32_t(m_nodes.size());
     m_nodes.push_back(Node{std::uint32_t(b), std::uint32_t(e)});
-    m_mu.resize(m_nodes.size() * P);
-    m_a.resize(m_nodes.size() * P);
+    m_mu.resize(m_nodes.size() * m_PP, 0.f);
+    m_a.resize(m_nodes.size() * m_PP, 0.f);
     std::vector<double> mean(P, 0.0), var(P, 0.0);
     std::vector<float> lo(P, std::numeric_limits<float>::max()), hi(P, -std::numeric_limits<float>::max());
     for (std::size_t t = b; t < e; ++t) {
@@ -376,8 +366,8 @@ private:
     int widest = 0;
     for (int k = 0; k < P; ++k) {
       const double s2 = var[k] / n;
-      m_mu[id * P + k] = float(mean[k]);
-      m_a[id * P + k] = float(1 / (m_H + 2 * s2));
+      m_mu[id * m_PP + k] = float(mean[k]);
+      m_a[id * m_PP + k] = float(1 / (m_H + 2 * s2));
       nd.log_norm -= 0.5 * std::log1p(2 * s2 / m_H);
       if (hi[k] - lo[k] > hi[widest] - lo[widest]) widest = k;
     }
@@ -405,25 +395,26 @@ private:
   template <class Add>
   void run(const float* q, const Vector3& c, const Add& add) const
   {
-    const int P = m.P;
-    thread_local Eigen::VectorXf yq, yr, qr;
+    const int P = m.P, PP = m_PP;
+    thread_local Eigen::VectorXf yq, yr;
     thread_local std::vector<std::pair<std::uint32_t, double>> frontier;
     thread_local std::vector<std::pair<std::uint32_t, double>> modelled;  // node, weight per member
     if (m_nodes.empty()) return;
     const Eigen::Map<const Eigen::VectorXf> qm(q, P);
-    yq = m_R.transpose() * qm;
-    if (m.rotations) { qr = qm.reverse(); yr = m_R.transpose() * qr; }
-    const double scale = 1 / m_H;
+    yq.setZero(PP);
+    yq.head(P) = m_R.transpose() * qm;
+    const float* yr_data = nullptr;
+    if (m.rotations) {
+      yr.setZero(PP);
+      yr.head(P) = m_R.transpose() * qm.reverse();
+      yr_data = yr.data();
+    }
+    const float scale = float(1 / m_H);
     auto model_weight = [&](std::size_t id) {
-      const float* mu = &m_mu[id * P];
-      const float* a = &m_a[id * P];
-      float e1 = 0;
-      for (int k = 0; k < P; ++k) { const float d = yq[k] - mu[k]; e1 += a[k] * d * d; }
-      if (m.rotations) {
-        float e2 = 0;
-        for (int k = 0; k < P; ++k) { const float d = yr[k] - mu[k]; e2 += a[k] * d * d; }
-        e1 = (std::min)(e1, e2);
-      }
+      using Map = Eigen::Map<const Eigen::ArrayXf>;
+      const Map mu(&m_mu[id * PP], PP), a(&m_a[id * PP], PP);
+      float e1 = (a * (yq.array() - mu).square()).sum();
+      if (yr_data) e1 = (std::min)(e1, (a * (yr.array() - mu).square()).sum());
       const double ex = double(e1) - m_nodes[id].log_norm;
       return ex < 40 ? std::exp(-ex) : 0.0;
     };
@@ -477,24 +468,23 @@ private:
     std::sort(modelled.begin(), modelled.end());  // node order: deterministic sums
     const double ex2 = m.exclusion * m.exclusion;
     const std::size_t offset = std::hash<double>()(c.x() + 3 * c.y() + 7 * c.z());
-    auto take = [&](std::size_t t, double stride) {
-      if (ex2 > 0 && (m_points[t] - c).squaredNorm() < ex2) return;
-      const float* r = &m_rows[t * P];
-      float d2 = 0;
-      for (int k = 0; k < P; ++k) { const float e = r[k] - yq[k]; d2 += e * e; }
-      if (m.rotations) {
-        float d2r = 0;
-        for (int k = 0; k < P; ++k) { const float e = r[k] - yr[k]; d2r += e * e; }
-        d2 = (std::min)(d2, d2r);
+    // The weights of positions [b, e) times `factor`, exponentials vectorised (eq. 9).
+    auto take = [&](std::size_t b, std::size_t e, double factor) {
+      thread_local Eigen::ArrayXf w;
+      w.resize(Eigen::Index(e - b));
+      for (std::size_t t = b; t < e; ++t) {
+        const bool excluded = ex2 > 0 && (m_points[t] - c).squaredNorm() < ex2;
+        w[Eigen::Index(t - b)] = excluded ? 1e30f : squared_distance(&m_rows[t * PP], yq.data(), yr_data, PP) * scale;
       }
-      const double e = double(d2) * scale;
-      if (e < 40) add(t, std::exp(-e) * stride);  // eq. (9)
+      w = (-w).exp();
+      for (std::size_t t = b; t < e; ++t)
+        if (w[Eigen::Index(t - b)] > negligible_weight) add(t, double(w[Eigen::Index(t - b)]) * factor);
     };
     for (const auto& x : modelled) {
       const Node& nd = m_nodes[x.first];
       const std::size_t size = nd.end - nd.begin;
       if (x.second < 0) {  // summed exactly
-        for (std::size_t t = nd.begin; t < nd.end; ++t) take(t, 1.0);
+        take(nd.begin, nd.end, 1.0);
         continue;
       }
       // Samples in proportion to the estimated weight, at least one: the first members of
@@ -506,20 +496,27 @@ private:
       for (std::size_t l = nd.first_leaf + (leaf_stride > 1 ? offset % leaf_stride : 0); l < nd.last_leaf; l += leaf_stride) {
         const std::size_t b = m_leaf_begin[l], n_leaf = m_leaf_begin[l + 1] - b, j = (std::min)(per_leaf, n_leaf);
         const double factor = double(n_leaf) / double(j) * double(leaf_stride);
-        for (std::size_t t = b; t < b + j; ++t) take(t, factor);
+        // j consecutive members from a start that depends on the query (cyclically): every
+        // member is sampled by some queries, so the errors of the queries are independent.
+        const std::size_t start = (offset / 7 + l * 2654435761u) % n_leaf, stop = start + j;
+        take(b + start, b + (std::min)(stop, n_leaf), factor);
+        if (stop > n_leaf) take(b, b + (stop - n_leaf), factor);
       }
     }
   }
 
+  static constexpr float negligible_weight = 4.2e-18f;  // exp(-40)
+
   Sum_data m;
+  int m_PP = 0;                         // the padded row length
   double m_H;                           // h^2 (2n+1)^2
   Eigen::MatrixXf m_R;                  // the principal axes (columns)
   std::vector<std::uint32_t> m_order;   // the samples in tree order
-  std::vector<float> m_rows;            // the rotated descriptors in tree order, row-major
+  std::vector<float> m_rows;            // the rotated descriptors in tree order, row-major, padded
   std::vector<Vector3> m_points;        // the sample positions in tree order
   std::vector<std::uint32_t> m_leaf_begin;  // the first position of every leaf, and N
   std::vector<Node> m_nodes;
-  std::vector<float> m_mu, m_a;         // per node: mean, 1 / (H + 2 s_k^2)
+  std::vector<float> m_mu, m_a;         // per node: mean, 1 / (H + 2 s_k^2) (padded, 0)
 };
 
 // The sum that `prm` selects, over `d`.

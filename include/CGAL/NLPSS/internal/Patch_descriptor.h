@@ -75,12 +75,11 @@ public:
       // height field) over the patch, Gaussian weighted: exactly rotation equivariant, as it
       // uses the samples, not a resampling in an arbitrary frame.
       const PSS_sample_set_3& S = m_fine.samples();
-      thread_local std::vector<Neighbor> nb;
-      const double R = 0.5 * m_l * std::sqrt(2.0);
-      S.radius_search(c, R, nb);
+      const double R = 0.5 * m_l * std::sqrt(2.0), R2 = R * R;  // inside the pool's ball
       const double inv = 1 / (0.25 * m_l * m_l);
       double txx = 0, txy = 0, tyy = 0, gu = 0, gv = 0;
-      for (const auto& q : nb) {
+      for (const auto& q : found) {
+        if (!(q.second < R2)) continue;
         const Vector3& ni = S.normal(q.first);
         Vector3 t = ni - ni.dot(nn) * nn;
         if (q0p) t -= q0.normal(S.point(q.first)) - q0.normal(S.point(q.first)).dot(nn) * nn;
@@ -96,20 +95,6 @@ public:
     if (!(len > 1e-300)) { cu = 1; cv = 0; } else { cu /= len; cv /= len; }
     const Vector3 e1 = cu * u + cv * v, e2 = nn.cross(e1);
     sample_grid(c, e1, e2, q0p, out, stride);  // the rotation-normalised patch M
-  }
-
-  // Eq. (8) times (2n + 1)^2: the squared distance of the contiguous descriptors a and b, the
-  // smaller of the two rotations when they are compared.
-  float squared_distance(const float* a, const float* b) const
-  {
-    float d2 = 0;
-    for (int k = 0; k < m_P; ++k) { const float e = a[k] - b[k]; d2 += e * e; }
-    if (compares_rotations()) {
-      float r2 = 0;
-      for (int k = 0; k < m_P; ++k) { const float e = a[k] - b[m_P - 1 - k]; r2 += e * e; }
-      d2 = (std::min)(d2, r2);
-    }
-    return d2;
   }
 
 private:

@@ -9,8 +9,10 @@
 
 #include <CGAL/tags.h>
 #include <algorithm>
+#include <cstdint>
 #include <functional>
 #include <type_traits>
+#include <vector>
 
 #ifdef CGAL_LINKED_WITH_TBB
 #include <tbb/blocked_range.h>
@@ -32,10 +34,12 @@ inline Callback sub_callback(const Callback& cb, double begin, double end)
   return [cb, begin, end](double f) { return cb(begin + (end - begin) * f); };
 }
 
-// Runs body(i) for i in [0, n). Returns false if the callback cancelled; the iterations
-// already done are then done, the rest not.
+// Runs body(i) for i in [0, n), in the order `order` if given (a permutation of [0, n): an
+// order in which consecutive iterations touch the same memory). Returns false if the callback
+// cancelled; the iterations already done are then done, the rest not.
 template <class ConcurrencyTag, class Body>
-bool parallel_for(std::size_t n, const Body& body, const Callback& callback = Callback())
+bool parallel_for(std::size_t n, const Body& body, const Callback& callback = Callback(),
+                  const std::vector<std::uint32_t>* order = nullptr)
 {
   constexpr bool parallel =
 #ifdef CGAL_LINKED_WITH_TBB
@@ -51,11 +55,11 @@ bool parallel_for(std::size_t n, const Body& body, const Callback& callback = Ca
 #ifdef CGAL_LINKED_WITH_TBB
       tbb::parallel_for(tbb::blocked_range<std::size_t>(begin, end, 16),
                         [&](const tbb::blocked_range<std::size_t>& r) {
-                          for (std::size_t i = r.begin(); i != r.end(); ++i) body(i);
+                          for (std::size_t i = r.begin(); i != r.end(); ++i) body(order ? std::size_t((*order)[i]) : i);
                         });
 #endif
     } else {
-      for (std::size_t i = begin; i < end; ++i) body(i);
+      for (std::size_t i = begin; i < end; ++i) body(order ? std::size_t((*order)[i]) : i);
     }
     if (callback && !callback(double(end) / double(n))) return false;
   }
