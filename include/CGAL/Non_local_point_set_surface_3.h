@@ -109,7 +109,8 @@ public:
     m->build(callback);
   }
 
-  /// Builds from a range with named parameters `point_map`, `normal_map`, `callback`.
+  /// Builds from a range with named parameters `point_map`, `normal_map`, `callback` and
+  /// `NLPSS::parameters::reorient_normals()` (see `PSS_sample_set_3`).
   template <class PointRange, class NamedParameters = parameters::Default_named_parameters>
   Non_local_point_set_surface_3(const PointRange& points, const NLPSS::Parameters& prm,
                                 const NamedParameters& np = parameters::default_values())

@@ -4,11 +4,13 @@
 #define CGAL_PSS_SAMPLE_SET_3_H
 
 #include <CGAL/NLPSS/exceptions.h>
+#include <CGAL/NLPSS/named_parameters.h>
 
 #include <CGAL/Named_function_parameters.h>
 #include <CGAL/boost/graph/named_params_helper.h>
 #include <CGAL/Simple_cartesian.h>
 #include <CGAL/compute_average_spacing.h>
+#include <CGAL/mst_orient_normals.h>
 #include <CGAL/property_map.h>
 
 #include <Eigen/Core>
@@ -20,6 +22,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -46,9 +49,19 @@ average distance to their 6 nearest neighbours (CGAL counts the query sample its
 The set is immutable after construction; models share it through a `std::shared_ptr`, so
 they are cheap to copy and const member functions are thread safe.
 
+<b>Normal orientation.</b> Built from a range (the constructor with named parameters, which
+every function of this package that takes a point range calls), the set checks that the
+normals given are consistently oriented: `normal_orientation_disagreement()`, the fraction of
+close neighbour pairs with opposite normals, must not exceed
+`maximum_normal_orientation_disagreement`, else `NLPSS::Inconsistent_normal_orientation` is
+thrown (an `NLPSS::Invalid_point_set`), unless the named parameter
+`NLPSS::parameters::reorient_normals(true)` asks for re-orientation with
+`CGAL::mst_orient_normals()`. The constructors from arrays take the normals as they are.
+
 \throws CGAL::NLPSS::Invalid_point_set if the input has fewer than
 `minimum_number_of_samples` samples, a NaN or infinite coordinate, a zero, NaN or infinite
-normal, all samples at one point, or all samples on one line.
+normal, all samples at one point, or all samples on one line; built from a range, also if the
+normals are not consistently oriented (`NLPSS::Inconsistent_normal_orientation`).
 */
 class PSS_sample_set_3
 {
@@ -61,13 +74,28 @@ public:
   /// The smallest accepted point set: the support rule of the models needs 8 neighbours.
   static constexpr std::size_t minimum_number_of_samples = 8;
 
+  /// The largest `normal_orientation_disagreement()` accepted from a range: 0.3. Measured on
+  /// the test shapes (the user manual, section "Bad Input"): consistently oriented normals give
+  /// at most 0.21 (jet normals at noise 1% of the diagonal on a facade whose recesses are
+  /// shallower than the noise), random signs 0.5 whatever the shape.
+  static constexpr double maximum_normal_orientation_disagreement = 0.3;
+  /// The samples of which `normal_orientation_disagreement()` looks at the neighbours (at most).
+  static constexpr std::size_t orientation_check_samples = 4096;
+  /// The number of nearest neighbours of each of them that `normal_orientation_disagreement()` pairs it with.
+  static constexpr std::size_t orientation_check_neighbors = 6;
+  /// The neighbours `reorient_normals(true)` hands to `CGAL::mst_orient_normals()`.
+  static constexpr unsigned int reorientation_neighbors = 18;
+
   /*!
   Builds the sample set from a range with a point and a normal property map.
   \tparam PointRange a model of `ConstRange`.
   \param points the input samples.
-  \param np named parameters among `point_map` and `normal_map` (required: this package
+  \param np named parameters among `point_map`, `normal_map` (required: this package
   needs oriented normals; estimate them with `CGAL::jet_estimate_normals()` and orient them
-  with `CGAL::mst_orient_normals()` first).
+  with `CGAL::mst_orient_normals()` first) and `NLPSS::parameters::reorient_normals()`
+  (default false: inconsistently oriented normals throw; true: they are re-oriented here).
+  \throws NLPSS::Inconsistent_normal_orientation if the normals are not consistently
+  oriented (see `normal_orientation_disagreement()`) and re-orientation was not asked for.
   */
   template <typename PointRange, typename NamedParameters = parameters::Default_named_parameters>
   explicit PSS_sample_set_3(const PointRange& points,
@@ -88,6 +116,15 @@ public:
       n.emplace_back(CGAL::to_double(m.x()), CGAL::to_double(m.y()), CGAL::to_double(m.z()));
     }
     init(std::move(p), std::move(n));
+    const bool reorient = parameters::choose_parameter(
+        parameters::get_parameter(np, internal_np::nlpss_reorient_normals), false);
+    if (reorient) {
+      reorient_normals();
+      return;
+    }
+    const double d = normal_orientation_disagreement();
+    if (d > maximum_normal_orientation_disagreement)
+      throw NLPSS::Inconsistent_normal_orientation(d, maximum_normal_orientation_disagreement);
   }
 
   /// Builds the sample set from arrays of positions and (oriented, not necessarily unit) normals.
@@ -159,6 +196,41 @@ public:
   const std::vector<Vector3>& normals() const { return m_normals; }
   /// The mass of sample `i`: 1, but for cell representatives (see `cell_representatives()`).
   double mass(std::size_t i) const { return m_mass.empty() ? 1.0 : m_mass[i]; }
+  /// Whether the normals were re-oriented (`NLPSS::parameters::reorient_normals(true)`).
+  bool normals_reoriented() const { return m_reoriented; }
+
+  /*!
+  How inconsistently the normals are oriented: over every k-th sample (at most
+  `orientation_check_samples` of them, deterministic) and its `orientation_check_neighbors`
+  nearest samples, the fraction of the pairs whose normals are opposite (n_i . n_j < 0) among
+  the pairs whose normals are nearly parallel or antiparallel (|n_i . n_j| > 1/2; pairs across a
+  sharp edge of about 90 degrees tell nothing about orientation). Near 0 for consistently
+  oriented normals, sharp edges included; 0.5 in expectation for random signs (for any shape:
+  each counted pair is then opposite with probability 1/2). Normals flipped independently
+  with probability q give about 2q(1 - q). A consistently flipped connected part (a scan
+  oriented inwards) is seen only along its border. A few milliseconds, whatever the size.
+  */
+  double normal_orientation_disagreement() const
+  {
+    const std::size_t N = size();
+    const std::size_t q = (std::min)(N, orientation_check_samples);
+    std::size_t counted = 0, opposite = 0;
+    std::vector<Neighbor> nb;
+    for (std::size_t j = 0; j < q; ++j) {
+      const std::size_t i = (j * N) / q;
+      k_nearest(m_points[i], orientation_check_neighbors + 1, nb);
+      std::size_t used = 0;
+      for (const Neighbor& b : nb) {
+        if (b.first == i || used == orientation_check_neighbors) continue;
+        ++used;
+        const double d = m_normals[i].dot(m_normals[b.first]);
+        if (!(std::abs(d) > 0.5)) continue;
+        ++counted;
+        if (d < 0) ++opposite;
+      }
+    }
+    return counted > 0 ? double(opposite) / double(counted) : 0.0;
+  }
 
   /// The average spacing `s` (see the class documentation), the unit of all scales.
   double average_spacing() const { return m_spacing; }
@@ -266,8 +338,42 @@ private:
       throw Invalid_point_set("the average spacing is zero: most samples are duplicated");
   }
 
+  // Re-orients m_normals with CGAL::mst_orient_normals: the part of the k-nearest-neighbour
+  // graph that one call reaches (the one of the highest remaining sample), then the next part,
+  // each part given the sign that most of its given normals agree with.
+  void reorient_normals()
+  {
+    using K = Simple_cartesian<double>;
+    using Item = std::tuple<K::Point_3, K::Vector_3, std::uint32_t>;
+    std::vector<Item> rest;
+    rest.reserve(size());
+    for (std::size_t i = 0; i < size(); ++i) {
+      const Vector3 &p = m_points[i], &n = m_normals[i];
+      rest.emplace_back(K::Point_3(p.x(), p.y(), p.z()), K::Vector_3(n.x(), n.y(), n.z()), std::uint32_t(i));
+    }
+    const auto np = parameters::point_map(Nth_of_tuple_property_map<0, Item>()).normal_map(Nth_of_tuple_property_map<1, Item>());
+    while (rest.size() > 2) {
+      const unsigned int k = unsigned((std::min<std::size_t>)(reorientation_neighbors, rest.size() - 1));
+      const auto end = CGAL::mst_orient_normals(rest, k, np);
+      if (end == rest.begin()) break;  // cannot happen: the seed's part is oriented
+      double agree = 0;
+      for (auto it = rest.begin(); it != end; ++it) {
+        const K::Vector_3& n = std::get<1>(*it);
+        agree += m_normals[std::get<2>(*it)].dot(Vector3(n.x(), n.y(), n.z()));
+      }
+      const double sign = agree < 0 ? -1.0 : 1.0;
+      for (auto it = rest.begin(); it != end; ++it) {
+        const K::Vector_3& n = std::get<1>(*it);
+        m_normals[std::get<2>(*it)] = sign * Vector3(n.x(), n.y(), n.z()).normalized();
+      }
+      rest.erase(rest.begin(), end);
+    }
+    m_reoriented = true;  // at most two samples left as given (a part of at most two samples)
+  }
+
   std::vector<Vector3> m_points, m_normals;
   std::vector<double> m_mass;  // empty: all 1
+  bool m_reoriented = false;
   Vector3 m_min, m_max, m_centroid;
   double m_spacing = 0;
   Adaptor m_adaptor;

@@ -164,7 +164,9 @@ nlpss_smooth_point_set(PointRange& points, const Non_local_point_set_surface_3<G
 \brief Filtering with the APSS-based NLPSS built from `points` with parameters `prm`.
 \param points the samples, filtered in place.
 \param prm the parameters of the NLPSS.
-\param np `point_map`, `normal_map` (required), `callback` (progress in [0, 1], false cancels).
+\param np `point_map`, `normal_map` (required), `callback` (progress in [0, 1], false cancels),
+`NLPSS::parameters::reorient_normals()` (as for `PSS_sample_set_3`: the operator is built over
+a re-oriented copy; the normals written back are those of the results, as always).
 \throws NLPSS::Invalid_point_set, NLPSS::Invalid_parameter on bad input.
 */
 template <class ConcurrencyTag, class PointRange, class NamedParameters = parameters::Default_named_parameters>
@@ -213,7 +215,7 @@ nlpss_enhance_point_set(PointRange& points, const Non_local_point_set_surface_3<
 }
 
 /// \ingroup PkgNLPSSAlgorithms
-/// Detail enhancement with the APSS-based NLPSS built from `points`.
+/// Detail enhancement with the APSS-based NLPSS built from `points` (named parameters as for filtering).
 template <class ConcurrencyTag, class PointRange, class Beta, class NamedParameters = parameters::Default_named_parameters>
 NLPSS::Point_set_processing_result nlpss_enhance_point_set(PointRange& points, const NLPSS::Parameters& prm,
                                                            const Beta& beta,
@@ -303,7 +305,7 @@ typename PointRange::iterator nlpss_remove_outliers(PointRange& points, const No
 }
 
 /// \ingroup PkgNLPSSAlgorithms
-/// Outlier removal with the APSS-based NLPSS built from `points`.
+/// Outlier removal with the APSS-based NLPSS built from `points` (and `NLPSS::parameters::reorient_normals()`).
 template <class ConcurrencyTag, class PointRange, class NamedParameters = parameters::Default_named_parameters>
 typename PointRange::iterator nlpss_remove_outliers(PointRange& points, const NLPSS::Parameters& prm,
                                                     const NamedParameters& np = parameters::default_values())

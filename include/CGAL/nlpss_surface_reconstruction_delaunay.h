@@ -6,6 +6,7 @@
 #include <CGAL/Non_local_point_set_surface_3.h>
 #include <CGAL/Point_set_surface_implicit_function_3.h>
 #include <CGAL/NLPSS/internal/mesher_compatibility.h>
+#include <CGAL/NLPSS/named_parameters.h>
 #include <CGAL/NLPSS/internal/parallel_for.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -29,20 +30,6 @@
 #include <vector>
 
 namespace CGAL {
-
-// Package-specific named parameters (CGAL's list is closed: these must start a chain, see
-// NLPSS::parameters below).
-namespace internal_np {
-enum nlpss_facet_angle_t { nlpss_facet_angle };
-enum nlpss_facet_radius_t { nlpss_facet_radius };
-enum nlpss_facet_distance_t { nlpss_facet_distance };
-enum nlpss_error_bound_t { nlpss_error_bound };
-enum nlpss_trim_factor_t { nlpss_trim_factor };
-enum nlpss_data_radius_factor_t { nlpss_data_radius_factor };
-enum nlpss_mesher_t { nlpss_mesher };
-enum nlpss_topology_t { nlpss_topology };
-enum nlpss_report_t { nlpss_report };
-} // namespace internal_np
 
 namespace NLPSS {
 
@@ -110,43 +97,13 @@ struct Reconstruction_report
 
 namespace parameters {
 
-/*
-  A `Named_function_parameters` that can also chain this package's parameters. Package
-  parameters must come first in a chain: `NLPSS::parameters::facet_radius(3).point_map(pm)`
-  compiles, `CGAL::parameters::point_map(pm).facet_radius(3)` does not (CGAL's list of
-  chainable parameters is closed).
-*/
-template <class T, class Tag, class Base = CGAL::internal_np::No_property>
-struct Reconstruction_named_parameters : CGAL::Named_function_parameters<T, Tag, Base>
-{
-  using NFP = CGAL::Named_function_parameters<T, Tag, Base>;
-  using Self = Reconstruction_named_parameters<T, Tag, Base>;
-  Reconstruction_named_parameters(const T& v) : NFP(v) {}
-  Reconstruction_named_parameters(const T& v, const Base& b) : NFP(v, b) {}
-
+// The package parameters of the reconstruction (chained as every package parameter, see
+// <CGAL/NLPSS/named_parameters.h>).
 #define CGAL_NLPSS_RECONSTRUCTION_NP(NAME)                                                   \
   template <class K>                                                                         \
-  Reconstruction_named_parameters<K, CGAL::internal_np::nlpss_##NAME##_t, Self> NAME(const K& k) const \
+  Named_parameters<K, CGAL::internal_np::nlpss_##NAME##_t> NAME(const K& k)                  \
   {                                                                                          \
-    return Reconstruction_named_parameters<K, CGAL::internal_np::nlpss_##NAME##_t, Self>(k, *this); \
-  }
-  CGAL_NLPSS_RECONSTRUCTION_NP(facet_angle)
-  CGAL_NLPSS_RECONSTRUCTION_NP(facet_radius)
-  CGAL_NLPSS_RECONSTRUCTION_NP(facet_distance)
-  CGAL_NLPSS_RECONSTRUCTION_NP(error_bound)
-  CGAL_NLPSS_RECONSTRUCTION_NP(trim_factor)
-  CGAL_NLPSS_RECONSTRUCTION_NP(data_radius_factor)
-  CGAL_NLPSS_RECONSTRUCTION_NP(mesher)
-  CGAL_NLPSS_RECONSTRUCTION_NP(topology)
-  CGAL_NLPSS_RECONSTRUCTION_NP(report)
-#undef CGAL_NLPSS_RECONSTRUCTION_NP
-};
-
-#define CGAL_NLPSS_RECONSTRUCTION_NP(NAME)                                                   \
-  template <class K>                                                                         \
-  Reconstruction_named_parameters<K, CGAL::internal_np::nlpss_##NAME##_t> NAME(const K& k)   \
-  {                                                                                          \
-    return Reconstruction_named_parameters<K, CGAL::internal_np::nlpss_##NAME##_t>(k);       \
+    return Named_parameters<K, CGAL::internal_np::nlpss_##NAME##_t>(k);                      \
   }
 /// Minimum facet angle in degrees (default 25; keep it <= 30).
 CGAL_NLPSS_RECONSTRUCTION_NP(facet_angle)
@@ -528,7 +485,8 @@ faster meshing, the same accuracy at that size; see the user manual).
 \tparam PolygonMesh a model of `MutableFaceGraph` (tested: `Surface_mesh`, `Polyhedron_3`).
 \param points the oriented samples.
 \param out the output mesh; the reconstruction is added to it.
-\param np `point_map`, `normal_map` (required), `geom_traits`, `callback`, and the named
+\param np `point_map`, `normal_map` (required), `geom_traits`, `callback`,
+`NLPSS::parameters::reorient_normals()` (as for `PSS_sample_set_3`), and the named
 parameters of `point_set_surface_reconstruction_delaunay()`.
 \param nlpss_parameters the parameters of the non-local point set surface.
 \return false if the construction or the meshing failed or was cancelled.
