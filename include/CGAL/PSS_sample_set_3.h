@@ -204,11 +204,12 @@ public:
   `orientation_check_samples` of them, deterministic) and its `orientation_check_neighbors`
   nearest samples, the fraction of the pairs whose normals are opposite (n_i . n_j < 0) among
   the pairs whose normals are nearly parallel or antiparallel (|n_i . n_j| > 1/2; pairs across a
-  sharp edge of about 90 degrees tell nothing about orientation). Near 0 for consistently
-  oriented normals, sharp edges included; 0.5 in expectation for random signs (for any shape:
+  sharp edge of about 90 degrees tell nothing about orientation). At most 0.21 for
+  consistently oriented normals on the test shapes, sharp edges included (0 for exact normals
+  without noise; see the user manual, section "Bad Input"); 0.5 in expectation for random signs (for any shape:
   each counted pair is then opposite with probability 1/2). Normals flipped independently
   with probability q give about 2q(1 - q). A consistently flipped connected part (a scan
-  oriented inwards) is seen only along its border. A few milliseconds, whatever the size.
+  oriented inwards) is seen only along its border. About 10 ms at 50 000 samples, 35 ms at 400 000.
   */
   double normal_orientation_disagreement() const
   {

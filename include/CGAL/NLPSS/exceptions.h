@@ -57,7 +57,7 @@ private:
     };
     return "the normals are not consistently oriented: " + percent(fraction) +
            " of the pairs of close neighbours have opposite normals (at most " + percent(threshold) +
-           " accepted; consistently oriented normals give a few percent, random signs 50%)";
+           " accepted: consistently oriented normals give up to about 20%, random signs 50%)";
   }
   double m_fraction, m_threshold;
 };
