@@ -104,10 +104,21 @@ int run(const Options& o, Point_set& ps, bool had_normals)
   using NL = CGAL::Non_local_point_set_surface_3<K, LM, CT>;
   std::shared_ptr<const CGAL::PSS_sample_set_3> samples;
   try {
-    samples = std::make_shared<const CGAL::PSS_sample_set_3>(ps, ps.parameters());
+    // Normals estimated here are already oriented (read_input); given ones are checked.
+    if (o.reorient && had_normals)
+      samples = std::make_shared<const CGAL::PSS_sample_set_3>(
+          ps, CGAL::NLPSS::parameters::reorient_normals(true).point_map(ps.point_map()).normal_map(ps.normal_map()));
+    else
+      samples = std::make_shared<const CGAL::PSS_sample_set_3>(ps, ps.parameters());
+  } catch (const CGAL::NLPSS::Inconsistent_normal_orientation& e) {
+    throw Runtime_error("'" + o.in + "': " + e.finding() + "; give --reorient to re-orient them (mst_orient_normals), or orient them first");
   } catch (const CGAL::NLPSS::Invalid_point_set& e) {
     throw Runtime_error("'" + o.in + "': " + e.what());
   }
+  if (samples->normals_reoriented())
+    say("re-oriented the normals of '" + o.in + "' (mst_orient_normals, " +
+        std::to_string(CGAL::PSS_sample_set_3::reorientation_neighbors) + " neighbours) as --reorient asks: " +
+        fmt(100 * samples->normal_orientation_disagreement()) + "% of the close neighbour pairs now have opposite normals");
   const double s = samples->average_spacing();
   CGAL::NLPSS::Parameters prm = make_parameters(o);
   if (o.h) prm.h = o.h->resolve(s);
@@ -125,7 +136,10 @@ int run(const Options& o, Point_set& ps, bool had_normals)
     const auto& hi = samples->bbox_max();
     std::cout << "file:               " << o.in << "\n"
               << "samples:            " << N << "\n"
-              << "normals:            " << (had_normals ? "present" : "absent (estimated and oriented here)") << "\n"
+              << "normals:            " << (had_normals ? (samples->normals_reoriented() ? "present (re-oriented here)" : "present") : "absent (estimated and oriented here)") << "\n"
+              << "orientation check:  " << fmt(100 * samples->normal_orientation_disagreement())
+              << "% of the close neighbour pairs have opposite normals (at most "
+              << fmt(100 * CGAL::PSS_sample_set_3::maximum_normal_orientation_disagreement) << "% accepted)\n"
               << "properties:         ";
     for (const auto& name : ps.properties()) std::cout << name << " ";
     std::cout << "\n"

@@ -46,6 +46,8 @@ struct Options
   std::optional<int> patch_resolution;
   std::optional<double> alpha;
   bool exact = false;
+  // Re-orient the given normals (CGAL::NLPSS::parameters::reorient_normals).
+  bool reorient = false;
   // reconstruct: how f_NL is evaluated off the samples (CGAL::NLPSS::Evaluation).
   std::string evaluation = "interpolated";
   // Run.
@@ -83,11 +85,12 @@ inline const char* program_help()
 "Run `nlpss COMMAND --help` for the options of a command.\n"
 "\n"
 "Input: PLY (ascii or binary), XYZ, PWN, OFF; normals are estimated (jet) and oriented (MST)\n"
-"when missing. Output: PLY (binary unless --ascii) with normals and the input's other\n"
+"when missing; given normals that are not consistently oriented are an error (exit 1) unless\n"
+"--reorient re-orients them (MST). Output: PLY (binary unless --ascii) with normals and the input's other\n"
 "per-point properties, samples in the input's order.\n"
 "\n"
 "Exit codes: 0 success; 1 data or run-time error (unreadable, malformed or empty input, no\n"
-"surface, normal orientation failed, unwritable output); 2 usage error (unknown command or\n"
+"surface, inconsistently oriented normals, normal orientation failed, unwritable output); 2 usage error (unknown command or\n"
 "option, invalid value, OUT exists without --force); 130 interrupted (Ctrl-C).\n";
 }
 
@@ -107,6 +110,8 @@ inline const char* common_options_help()
 "                       found (default 1; 0: the non-local mean alone)\n"
 "  --fallback-scale L   scale of the fallback (default: cross-validated, see 'nlpss info')\n"
 "  --exact              exact non-local sum over all samples (default: the indexed sum)\n"
+"  --reorient           re-orient the input's normals (mst_orient_normals, 18 neighbours)\n"
+"                       instead of stopping when they are not consistently oriented\n"
 "  --threads N          number of threads (default: all cores)\n"
 "  --seed S             seed of every random choice (mesher seeds, sampling; default 0)\n"
 "  --force              overwrite an existing OUT\n"
@@ -221,6 +226,7 @@ inline Options parse(int argc, char** argv)
       o.alpha = x;
     }
     else if (a == "--exact") o.exact = flag();
+    else if (a == "--reorient") o.reorient = flag();
     else if (a == "--threads") {
       const long long n = parse_integer(a, next());
       if (n < 1 || n > 4096) throw Usage_error("--threads must be in [1, 4096]");
