@@ -18,15 +18,16 @@ file(MAKE_DIRECTORY "${WORK}")
 set(FAILURES 0)
 set(COUNT 0)
 
-# check(FILE CODE REGEX [COMMAND smooth|info]): runs the driver on a copy of FILE.
+# check(FILE CODE REGEX [COMMAND smooth|info] [VERBOSE] [ARGS options...]): runs the driver on a
+# copy of FILE (smooth: with --quiet unless VERBOSE, and the options ARGS).
 function(check file code regex)
-  cmake_parse_arguments(C "" "COMMAND" "" ${ARGN})
+  cmake_parse_arguments(C "VERBOSE" "COMMAND" "ARGS" ${ARGN})
   if(NOT C_COMMAND)
     set(C_COMMAND smooth)
   endif()
   math(EXPR n "${COUNT} + 1")
   set(COUNT ${n} PARENT_SCOPE)
-  set(name "${C_COMMAND} ${file}")
+  set(name "${C_COMMAND} ${file} ${C_ARGS}")
   set(in "${WORK}/${file}")
   set(out "${WORK}/out_${file}.ply")
   if(EXISTS "${CATALOGUE}/${file}")
@@ -36,7 +37,10 @@ function(check file code regex)
   if(C_COMMAND STREQUAL "info")
     set(args info "${file}")
   else()
-    set(args smooth "${file}" "out_${file}.ply" --quiet)
+    set(args smooth "${file}" "out_${file}.ply" ${C_ARGS})
+    if(NOT C_VERBOSE)
+      list(APPEND args --quiet)
+    endif()
   endif()
   execute_process(COMMAND ${NLPSS} ${args} WORKING_DIRECTORY "${WORK}"
                   RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE err TIMEOUT 120)
@@ -100,6 +104,10 @@ check(random_bytes.ply 1 "random_bytes.ply': malformed")
 check(random_bytes.xyz 1 "random_bytes.xyz': malformed")
 check(random_bytes.off 1 "random_bytes.off': malformed")
 check(zero_normals.ply 1 "sample 0 has a zero, NaN or infinite normal")
+# Half of the normals flipped (issue 16): stopped with the measured fraction, unless --reorient
+# (then re-oriented with mst_orient_normals and said so).
+check(flipped_normals.ply 1 "normals are not consistently oriented: [0-9.]+% of the pairs of close neighbours.*give --reorient")
+check(flipped_normals.ply 0 "nlpss: re-oriented the normals of 'flipped_normals.ply' \\(mst_orient_normals, 18 neighbours\\)" VERBOSE ARGS --reorient)
 # Found by the fuzzer: CGAL 5.5's PLY reader dereferences an empty list on a property line
 # before any element line (a segmentation fault). Pending until the driver checks the header
 # with CGAL::NLPSS::IO::check_PLY_header (include/CGAL/NLPSS/IO/PLY_header.h): reported, not
@@ -110,7 +118,7 @@ if(FAILURES GREATER saved)
   message(STATUS "PENDING property_before_element.ply: the driver does not check PLY headers yet (CGAL reader bug)")
   set(FAILURES ${saved})
 endif()
-foreach(f empty.ply nan.ply same_point.xyz random_bytes.ply zero_normals.ply)
+foreach(f empty.ply nan.ply same_point.xyz random_bytes.ply zero_normals.ply flipped_normals.ply)
   check(${f} 1 "nlpss: error: '${f}'" COMMAND info)
 endforeach()
 

@@ -8,6 +8,9 @@
 //    correct result (relative tolerances at 1e12 and 1e-12); the table of what each file gets
 //    is the user manual, section "Bad Input"
 //    (doc/Non_local_point_set_surface_3/Non_local_point_set_surface_3.txt);
+//  - normals not consistently oriented (half of them flipped, random signs) throw
+//    Invalid_point_set with the measured fraction, or are re-oriented on request; oriented
+//    inputs with sharp edges (fandisk, facade) are accepted;
 //  - no sample moved farther than t0 by filtering (max(1, |beta|) t0 by enhancement), on every
 //    test shape with outliers and on the merged bunny range scans;
 //  - filtering, enhancement and outlier scores bit-identical across runs and across 1 and 2
@@ -86,6 +89,7 @@ const std::vector<Case>& catalogue()
       {"random_bytes.xyz", Expect::read_fails, ""},
       {"random_bytes.off", Expect::read_fails, ""},
       {"zero_normals.ply", Expect::invalid_point_set, "sample 0 has a zero, NaN or infinite normal"},
+      {"flipped_normals.ply", Expect::invalid_point_set, "the normals are not consistently oriented"},
       {"coplanar.ply", Expect::valid, "", Case::plane, 0.5, 400},
       {"partly_duplicated.ply", Expect::valid, "", Case::sphere, 1.0, 450},
       {"lying_header_short.ply", Expect::valid, "", Case::sphere, 1.0, 40},
@@ -362,6 +366,151 @@ TEST(BadInput, FuzzerBodyOverCatalogueAndFoundCrashes)
       nlpss_fuzz::run(reinterpret_cast<const std::uint8_t*>(in.data()), in.size());
       ++runs;
     }
-  EXPECT_GE(runs, 23u);
+  EXPECT_GE(runs, 24u);
   EXPECT_EQ(filtered, 6u);  // the six valid catalogue files
+}
+
+// ---- normal orientation (issue 16, item 5) ---------------------------------------------
+
+namespace {
+// Exactly half of the normals flipped, chosen at random (seeded).
+Point_list flip_half(Point_list pts, std::uint64_t seed)
+{
+  Rng rng(seed);
+  std::vector<std::size_t> idx(pts.size());
+  for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
+  for (std::size_t i = idx.size() - 1; i > 0; --i) std::swap(idx[i], idx[std::size_t(rng.uniform() * double(i + 1)) % (i + 1)]);
+  for (std::size_t k = 0; k < pts.size() / 2; ++k) pts[idx[k]].second = -pts[idx[k]].second;
+  return pts;
+}
+
+auto reorient_np()
+{
+  return CGAL::NLPSS::parameters::reorient_normals(true).point_map(point_map()).normal_map(normal_map());
+}
+
+std::string percent(double x)
+{
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f%%", 100 * x);
+  return b;
+}
+} // namespace
+
+// Half of the normals flipped at random and random signs: every entry point that takes a range
+// throws an Invalid_point_set that gives the measured fraction and what to do; the input is untouched.
+TEST(BadInput, InconsistentNormalOrientationThrowsWithTheFraction)
+{
+  const Mesh mesh = make_shape("bumpy_sphere");
+  const Point_list oriented = sample(mesh, 3000, 0.005 * bbox_diagonal(mesh), 21);
+  const Point_list pts = flip_half(oriented, 5);
+  try {
+    CGAL::PSS_sample_set_3 s(pts, np());
+    ADD_FAILURE() << "accepted";
+  } catch (const CGAL::NLPSS::Inconsistent_normal_orientation& e) {
+    const std::string what = e.what();
+    std::printf("half flipped: %s\n", what.c_str());
+    EXPECT_NEAR(e.fraction(), 0.5, 0.03);
+    EXPECT_EQ(e.threshold(), CGAL::PSS_sample_set_3::maximum_normal_orientation_disagreement);
+    EXPECT_NE(what.find("NLPSS: invalid point set: the normals are not consistently oriented: " + percent(e.fraction()) +
+                        " of the pairs of close neighbours have opposite normals"),
+              std::string::npos) << what;
+    EXPECT_NE(what.find("CGAL::mst_orient_normals"), std::string::npos) << what;
+    EXPECT_NE(what.find("CGAL::NLPSS::parameters::reorient_normals(true)"), std::string::npos) << what;
+  }
+  Point_list copy = pts;
+  using Invalid = CGAL::NLPSS::Invalid_point_set;
+  EXPECT_THROW(CGAL::nlpss_smooth_point_set<CGAL::Parallel_tag>(copy, Parameters(), np()), Invalid);
+  EXPECT_THROW(CGAL::nlpss_enhance_point_set<CGAL::Parallel_tag>(copy, Parameters(), 2.0, np()), Invalid);
+  EXPECT_THROW(CGAL::nlpss_remove_outliers<CGAL::Parallel_tag>(copy, Parameters(), np()), Invalid);
+  EXPECT_THROW(NLPSS(pts, Parameters(), np()), Invalid);
+  EXPECT_THROW(APSS(pts, Length::spacings(6), np()), Invalid);
+  EXPECT_TRUE(copy == pts) << "the input was modified";
+  // Random signs (unoriented normals).
+  Point_list unoriented = oriented;
+  Rng rng(9);
+  for (auto& p : unoriented)
+    if (rng.uniform() < 0.5) p.second = -p.second;
+  EXPECT_THROW(CGAL::PSS_sample_set_3(unoriented, np()), CGAL::NLPSS::Inconsistent_normal_orientation);
+  // The constructors from arrays (the package's own, e.g. cell representatives) do not check.
+  std::vector<Vector3> P, N;
+  for (const auto& p : pts) {
+    P.emplace_back(p.first.x(), p.first.y(), p.first.z());
+    N.emplace_back(p.second.x(), p.second.y(), p.second.z());
+  }
+  const CGAL::PSS_sample_set_3 arrays(P, N);
+  EXPECT_NEAR(arrays.normal_orientation_disagreement(), 0.5, 0.03);
+  EXPECT_FALSE(arrays.normals_reoriented());
+}
+
+// reorient_normals(true): the half-flipped jet normals re-oriented by mst_orient_normals give
+// the filtering RMS to the truth of the oriented input (measured: 1.000x on 4000 samples, every
+// re-oriented normal agreeing with the truth-oriented one; the flipped normals taken as they
+// are give 2.43x); the user's normals are untouched.
+TEST(BadInput, ReorientedNormalsFilterAsWellAsOrientedOnes)
+{
+  const Mesh mesh = make_shape("bumpy_sphere");
+  const Ground_truth truth(mesh);
+  const Point_list oriented = sample(mesh, 4000, 0.005 * bbox_diagonal(mesh), 23);
+  const Point_list flipped = flip_half(oriented, 6);
+  Parameters prm;
+  Point_list a = oriented;
+  ASSERT_TRUE(CGAL::nlpss_smooth_point_set<CGAL::Parallel_tag>(a, prm, np()));
+  const double rms_oriented = truth.errors(a).rms;
+  // Re-oriented through the named parameter of the free function.
+  Point_list b = flipped;
+  const CGAL::PSS_sample_set_3 check(flipped, reorient_np());
+  EXPECT_TRUE(check.normals_reoriented());
+  EXPECT_LT(check.normal_orientation_disagreement(), 0.02);
+  std::size_t agree = 0;
+  for (std::size_t i = 0; i < oriented.size(); ++i)
+    agree += check.normal(i).dot(Vector3(oriented[i].second.x(), oriented[i].second.y(), oriented[i].second.z())) > 0;
+  ASSERT_TRUE(CGAL::nlpss_smooth_point_set<CGAL::Parallel_tag>(b, prm, reorient_np()));
+  const double rms_reoriented = truth.errors(b).rms;
+  // The flipped normals as they are (the constructor from arrays does not check).
+  std::vector<Vector3> P, N;
+  for (const auto& p : flipped) {
+    P.emplace_back(p.first.x(), p.first.y(), p.first.z());
+    N.emplace_back(p.second.x(), p.second.y(), p.second.z());
+  }
+  Point_list c = flipped;
+  ASSERT_TRUE(CGAL::nlpss_smooth_point_set<CGAL::Parallel_tag>(c, NLPSS(std::make_shared<const CGAL::PSS_sample_set_3>(P, N), prm), np()));
+  const double rms_flipped = truth.errors(c).rms;
+  std::printf("RMS to the truth: oriented %.4g, half flipped and re-oriented %.4g (%.3fx), half flipped as given %.4g (%.2fx); "
+              "re-oriented normals agreeing with the truth-oriented ones: %zu of %zu\n",
+              rms_oriented, rms_reoriented, rms_reoriented / rms_oriented, rms_flipped, rms_flipped / rms_oriented, agree,
+              oriented.size());
+  EXPECT_LT(rms_reoriented, 1.05 * rms_oriented);
+  EXPECT_GT(rms_flipped, 1.5 * rms_oriented);
+  EXPECT_GE(agree, oriented.size() * 99 / 100);
+  // The re-orientation works on the sample set's copy: the range keeps the normals given.
+  Point_list d = flipped;
+  const CGAL::PSS_sample_set_3 again(d, reorient_np());
+  EXPECT_TRUE(d == flipped);
+}
+
+// Oriented inputs with sharp edges are accepted: fandisk (if the data set is present) and the
+// facade, at noise 0, 0.5 % and 1 % of the diagonal, exact and jet normals oriented by the
+// truth (the worst case of the measurement: the facade's jet normals at 1 %, 0.21).
+TEST(BadInput, OrientedInputsWithSharpEdgesAreAccepted)
+{
+  std::vector<Mesh> meshes{make_shape("facade")};
+  Mesh fandisk;
+  if (load_mesh(std::string(NLPSS_SHARED_DATA) + "/cgal/meshes/fandisk.off", fandisk)) meshes.push_back(fandisk);
+  else std::printf("fandisk.off not in %s: the facade only\n", NLPSS_SHARED_DATA);
+  for (const Mesh& mesh : meshes)
+    for (double sigma : {0.0, 0.005, 0.01})
+      for (Normals normals : {Normals::exact, Normals::estimated}) {
+        const Point_list pts = sample(mesh, 20000, sigma * bbox_diagonal(mesh), 31, normals);
+        const std::string what = mesh.name + " sigma " + std::to_string(sigma) + (normals == Normals::exact ? " exact" : " jet");
+        double d = -1;
+        try {
+          const CGAL::PSS_sample_set_3 s(pts, np());
+          d = s.normal_orientation_disagreement();
+        } catch (const CGAL::NLPSS::Invalid_point_set& e) {
+          ADD_FAILURE() << what << ": " << e.what();
+        }
+        std::printf("%s: %.4f\n", what.c_str(), d);
+        EXPECT_LT(d, 0.8 * CGAL::PSS_sample_set_3::maximum_normal_orientation_disagreement) << what;
+      }
 }

@@ -81,3 +81,9 @@ s = sphere(300)
 write("partly_duplicated.ply", ply_binary(s + s[:150]))
 write("sphere_1e12.ply", ply_binary([(1e12 * p[0], 1e12 * p[1], 1e12 * p[2]) + p[3:] for p in sphere(300)]))
 write("sphere_1e-12.ply", ply_binary([(1e-12 * p[0], 1e-12 * p[1], 1e-12 * p[2]) + p[3:] for p in sphere(300)]))
+# Half of the normals flipped at random (a separate generator: the files above stay as they were).
+flip = random.Random(16)
+s = sphere(400)
+for i in flip.sample(range(len(s)), len(s) // 2):
+    s[i] = s[i][:3] + tuple(-c for c in s[i][3:])
+write("flipped_normals.ply", ply_binary(s))
