@@ -569,3 +569,27 @@ TEST(Reconstruction, CancellationBothMeshers)
       in.points, mesh, NP::report(&rep).point_map(point_map()).normal_map(normal_map()).callback(stop)));
   EXPECT_TRUE(rep.cancelled);
 }
+
+// Normals not consistently oriented (issue 16): the reconstruction throws the sample set's
+// Inconsistent_normal_orientation; with NLPSS::parameters::reorient_normals(true) chained with
+// the reconstruction's parameters it builds the surface (stopped by the callback at 40%, after
+// the construction: the meshing itself is the other tests').
+TEST(Reconstruction, InconsistentNormalsThrowUnlessReoriented)
+{
+  Input in = make_input("sphere", 2000);
+  Rng rng(4);
+  for (auto& p : in.points)
+    if (rng.uniform() < 0.5) p.second = -p.second;
+  SM mesh;
+  EXPECT_THROW(CGAL::nlpss_surface_reconstruction_delaunay(in.points, mesh, NP::facet_radius(3.0).point_map(point_map()).normal_map(normal_map())),
+               CGAL::NLPSS::Inconsistent_normal_orientation);
+  Reconstruction_report rep;
+  double reached = 0;
+  const std::function<bool(double)> stop_at_meshing = [&](double f) { reached = f; return f < 0.4; };
+  EXPECT_FALSE(CGAL::nlpss_surface_reconstruction_delaunay(
+      in.points, mesh,
+      NP::reorient_normals(true).facet_radius(3.0).report(&rep).point_map(point_map()).normal_map(normal_map()).callback(stop_at_meshing)));
+  EXPECT_TRUE(rep.cancelled);
+  EXPECT_EQ(reached, 0.4);
+  EXPECT_EQ(num_faces(mesh), 0u);
+}
