@@ -46,6 +46,8 @@ struct Options
   std::optional<int> patch_resolution;
   std::optional<double> alpha;
   bool exact = false;
+  // The non-local sums (CGAL::NLPSS::Sum): exact, indexed or clustered (the default).
+  std::string sum = "clustered";
   // Re-orient the given normals (CGAL::NLPSS::parameters::reorient_normals).
   bool reorient = false;
   // reconstruct: how f_NL is evaluated off the samples (CGAL::NLPSS::Evaluation).
@@ -109,7 +111,9 @@ inline const char* common_options_help()
 "  --alpha A            weight of the fallback, the local model where no similar patch is\n"
 "                       found (default 1; 0: the non-local mean alone)\n"
 "  --fallback-scale L   scale of the fallback (default: cross-validated, see 'nlpss info')\n"
-"  --exact              exact non-local sum over all samples (default: the indexed sum)\n"
+"  --sum S              how the non-local sums run: clustered (default: a bounded cost\n"
+"                       per sample), indexed or exact (over all samples: O(N^2))\n"
+"  --exact              the same as --sum exact\n"
 "  --reorient           re-orient the input's normals (mst_orient_normals, 18 neighbours)\n"
 "                       instead of stopping when they are not consistently oriented\n"
 "  --threads N          number of threads (default: all cores)\n"
@@ -226,6 +230,11 @@ inline Options parse(int argc, char** argv)
       o.alpha = x;
     }
     else if (a == "--exact") o.exact = flag();
+    else if (a == "--sum") {
+      o.sum = next();
+      if (o.sum != "clustered" && o.sum != "indexed" && o.sum != "exact")
+        throw Usage_error("unknown sum '" + o.sum + "' (clustered, indexed, exact)");
+    }
     else if (a == "--reorient") o.reorient = flag();
     else if (a == "--threads") {
       const long long n = parse_integer(a, next());
@@ -307,6 +316,7 @@ inline CGAL::NLPSS::Parameters make_parameters(const Options& o)
   if (o.alpha) p.alpha = *o.alpha;
   if (o.fallback_scale) p.fallback_scale = *o.fallback_scale;
   p.exact_sum = o.exact;
+  p.sum = o.sum == "exact" ? CGAL::NLPSS::Sum::exact : o.sum == "indexed" ? CGAL::NLPSS::Sum::indexed : CGAL::NLPSS::Sum::clustered;
   if (o.command == "reconstruct")
     p.evaluation = o.evaluation == "exact" ? CGAL::NLPSS::Evaluation::exact : CGAL::NLPSS::Evaluation::interpolated;
   return p;  // h needs the spacing: see resolve_h()

@@ -62,12 +62,11 @@ enum class Sum {
   /// descriptors, ranked by their exact distance, plus an unbiased systematic subsample of
   /// `tail_samples` of the others.
   indexed,
-  /// A tree of descriptor clusters guided by a Gaussian model of each: the samples of the
-  /// clusters that carry most of the weight exactly, a weight-proportional systematic sample
-  /// of the others (unbiased); a bounded cost per evaluation, whatever the number of samples.
-  /// Measured at 50k samples, sigma 0.5 %: RMS +0.3 % against `exact` on the dimpled sphere,
-  /// +0.02 % on the ridged torus, +2.7 % on the blob (where every patch is alike; `indexed`
-  /// +1.7 %).
+  /// A tree of descriptor clusters guided by a Gaussian model of each: the clusters that
+  /// carry most of the weight exactly, those over which the weight is nearly constant whole
+  /// (from per-cluster sums), a weight-proportional systematic sample of the others
+  /// (unbiased); a bounded cost per evaluation, whatever the number of samples. Default.
+  /// The RMS to the truth against `exact` is measured in the user manual (section "Sums").
   clustered
 };
 
@@ -134,8 +133,8 @@ struct Parameters
   bool two_stage = true;
   /// The similarity of the second stage, as a multiple of h.
   double second_stage_h_factor = 0.3;
-  /// The policy of the non-local sums (see `Sum`).
-  Sum sum = Sum::indexed;
+  /// The policy of the non-local sums (see `Sum`; default `Sum::clustered`).
+  Sum sum = Sum::clustered;
   /// `true` is `sum = Sum::exact` (kept for compatibility).
   bool exact_sum = false;
   /// The policy in effect: `Sum::exact` if `exact_sum`, else `sum`.

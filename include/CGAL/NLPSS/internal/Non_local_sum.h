@@ -11,8 +11,8 @@
 //   Exact_sum    every sample (O(N) per query);
 //   Indexed_sum  the nearest patches in a PCA kd-tree, exactly, plus an unbiased systematic
 //                subsample of the others;
-//   Clustered_sum  a tree of descriptor clusters: the nodes near the query by a Gaussian model
-//                of each, the heaviest of them exactly, the far ones skipped.
+//   Clustered_sum  a tree of descriptor clusters guided by a Gaussian model of each: the
+//                heaviest exactly, those of nearly constant weight whole, the others sampled.
 
 #include <CGAL/NLPSS/parameters.h>
 #include <CGAL/NLPSS/internal/Descriptor_index.h>
@@ -43,6 +43,8 @@ struct Weighted_sum
   double weight2 = 0;   ///< sum w^2
   /// Adds the value `m` with the weight `w`.
   void add(double w, double m) { weight += w; weighted += w * m; weight2 += w * w; }
+  /// Adds `count` values of sum `value_sum`, each with the weight `w`.
+  void add_group(double w, double count, double value_sum) { weight += w * count; weighted += w * value_sum; weight2 += w * w * count; }
   /// The weighted mean (0 without weight).
   double mean() const { return weight > 0 ? weighted / weight : 0.0; }
   /// The effective number of samples (sum w)^2 / sum w^2.
@@ -260,12 +262,18 @@ private:
 //   E[exp(-||q - y||^2 / H)] = prod_k (1 + 2 s_k^2 / H)^(-1/2) exp(-sum_k (q_k - mu_k)^2 / (H + 2 s_k^2)),
 // H = h^2 (2n+1)^2. From the root, the node of largest estimated weight is split into its
 // children, at most max_refinements times. The leaves of largest estimated weight are then
-// summed exactly (exact_share of the estimate, at most max_exact_members samples), and every
-// other node by a systematic sample of samples_per_node of its members with their exact
-// weights times the sampling stride: an unbiased estimate, as the model only guides (used
-// as the estimate itself, it smoothed the relief shapes' result by 1-2 % measured against the
-// exact sum). The exclusion ball holds exactly; the query is compared with both rotations.
-// The cost of a query is bounded independently of the number of samples.
+// summed exactly (exact_share of the estimate, at most max_exact_members samples). A node
+// over which the weight hardly varies (the standard deviation of the log-weight under the
+// model below max_log_weight_spread) is taken whole: its modelled weight times the sums of its
+// members' values or descriptors, kept per node, minus its members in the exclusion ball.
+// Every other node is summed by a systematic sample of its members (sampled_members in all,
+// in proportion to the modelled weights) with their exact weights times the sampling stride:
+// an unbiased estimate, as the model only guides there (used as the estimate of every node,
+// it smoothed the relief shapes' result by 1-2 % against the exact sum). Without the whole
+// nodes, a smooth shape whose patches are all alike (blob, 50k, sigma 0.5 %) was 2.7 % worse
+// than the exact sum: its mean averages tens of thousands of samples, and a sample of a few
+// thousand adds noise. The exclusion ball holds exactly; the query is compared with both
+// rotations. The cost of a query is bounded independently of the number of samples.
 class Clustered_sum : public Non_local_sum
 {
 public:
@@ -301,16 +309,23 @@ public:
       }
     m_rows.assign(N * m_PP, 0.f);
     m_points.resize(N);
+    m_position.resize(N);
     for (std::size_t t = 0; t < N; ++t) {
       std::copy_n(&Y[std::size_t(m_order[t]) * P], P, &m_rows[t * m_PP]);
       m_points[t] = m.samples->point(m_order[t]);
+      m_position[m_order[t]] = std::uint32_t(t);
     }
+    m_value_sum.assign(m_nodes.size(), 0.0);
+    if (m.values)
+      for (std::size_t id = 0; id < m_nodes.size(); ++id)
+        for (std::uint32_t t = m_nodes[id].begin; t < m_nodes[id].end; ++t) m_value_sum[id] += m.values[m_order[t]];
   }
 
   Weighted_sum sum(const float* q, const Vector3& c) const override
   {
     Weighted_sum s;
-    run(q, c, [&](std::size_t t, double w) { s.add(w, m.values[m_order[t]]); });
+    run(q, c, [&](std::size_t t, double w) { s.add(w, m.values[m_order[t]]); },
+        [&](std::size_t id, double w) { s.add_group(w, m_nodes[id].size(), m_value_sum[id]); });
     return s;
   }
 
@@ -326,6 +341,11 @@ public:
       sw += w;
       const float* r = &m_rows[t * m_PP];
       for (int k = 0; k < P; ++k) acc[k] += w * r[k];
+    }, [&](std::size_t id, double w) {
+      const double wn = w * m_nodes[id].size();
+      sw += wn;
+      const float* mu = &m_mu[id * m_PP];
+      for (int k = 0; k < P; ++k) acc[k] += wn * mu[k];
     });
     if (!(sw > 0)) { std::copy_n(q, P, out); return; }
     const Eigen::VectorXf mean_y = (acc / sw).cast<float>();
@@ -350,6 +370,7 @@ private:
     m_nodes.push_back(Node{std::uint32_t(b), std::uint32_t(e)});
     m_mu.resize(m_nodes.size() * m_PP, 0.f);
     m_a.resize(m_nodes.size() * m_PP, 0.f);
+    m_s2.resize(m_nodes.size() * m_PP, 0.f);
     std::vector<double> mean(P, 0.0), var(P, 0.0);
     std::vector<float> lo(P, std::numeric_limits<float>::max()), hi(P, -std::numeric_limits<float>::max());
     for (std::size_t t = b; t < e; ++t) {
@@ -368,6 +389,7 @@ private:
       const double s2 = var[k] / n;
       m_mu[id * m_PP + k] = float(mean[k]);
       m_a[id * m_PP + k] = float(1 / (m_H + 2 * s2));
+      m_s2[id * m_PP + k] = float(s2);
       nd.log_norm -= 0.5 * std::log1p(2 * s2 / m_H);
       if (hi[k] - lo[k] > hi[widest] - lo[widest]) widest = k;
     }
@@ -391,9 +413,11 @@ private:
   }
 
   // Calls add(t, w) for the samples outside the exclusion ball that the sum takes (position t
-  // in tree order), w their weight times their sampling stride.
-  template <class Add>
-  void run(const float* q, const Vector3& c, const Add& add) const
+  // in tree order), w their weight times their sampling stride, and add_node(id, w) for the
+  // nodes taken whole, w the modelled weight of each member (the samples of the exclusion ball
+  // in such nodes are then removed by add(t, -w)).
+  template <class Add, class Add_node>
+  void run(const float* q, const Vector3& c, const Add& add, const Add_node& add_node) const
   {
     const int P = m.P, PP = m_PP;
     thread_local Eigen::VectorXf yq, yr;
@@ -410,13 +434,23 @@ private:
       yr_data = yr.data();
     }
     const float scale = float(1 / m_H);
+    using Map = Eigen::Map<const Eigen::ArrayXf>;
     auto model_weight = [&](std::size_t id) {
-      using Map = Eigen::Map<const Eigen::ArrayXf>;
       const Map mu(&m_mu[id * PP], PP), a(&m_a[id * PP], PP);
       float e1 = (a * (yq.array() - mu).square()).sum();
       if (yr_data) e1 = (std::min)(e1, (a * (yr.array() - mu).square()).sum());
       const double ex = double(e1) - m_nodes[id].log_norm;
       return ex < 40 ? std::exp(-ex) : 0.0;
+    };
+    // The variance of the log-weight -||y - q||^2 / H over the node's Gaussian model, for the
+    // closer rotation of the query: sum_k (4 (q_k - mu_k)^2 s_k^2 + 2 s_k^4) / H^2.
+    auto log_weight_variance = [&](std::size_t id) {
+      const Map mu(&m_mu[id * PP], PP), s2(&m_s2[id * PP], PP);
+      const float d1 = (yq.array() - mu).square().sum();
+      const bool rotated = yr_data && (yr.array() - mu).square().sum() < d1;
+      const Map y(rotated ? yr.data() : yq.data(), PP);
+      const float v = (4 * (y - mu).square() * s2 + 2 * s2.square()).sum();
+      return double(v) / (m_H * m_H);
     };
     // Refinement by weight: the modelled node of largest weight is replaced by its children
     // until it is a leaf or `max_refinements` nodes were split, so that the cost of a query
@@ -463,9 +497,25 @@ private:
       covered += mass(modelled[h]);
       std::swap(modelled[n_exact++], modelled[h]);
     }
-    const double rest = total - covered;
+    // The other nodes: taken whole where the weight hardly varies over their members (the
+    // standard deviation of its logarithm below max_log_weight_spread under the node's model:
+    // where all patches are alike, a sample would only add noise), else sampled.
+    thread_local std::vector<std::pair<std::uint32_t, double>> whole;
+    whole.clear();
+    double rest = 0;
+    std::size_t n_sampled = n_exact;
+    for (std::size_t h = n_exact; h < modelled.size(); ++h) {
+      if (log_weight_variance(modelled[h].first) < max_log_weight_spread * max_log_weight_spread) {
+        whole.push_back(modelled[h]);
+      } else {
+        rest += mass(modelled[h]);
+        modelled[n_sampled++] = modelled[h];
+      }
+    }
+    modelled.resize(n_sampled);
     for (std::size_t h = 0; h < n_exact; ++h) modelled[h].second = -1;  // marks the exact ones
     std::sort(modelled.begin(), modelled.end());  // node order: deterministic sums
+    std::sort(whole.begin(), whole.end());
     const double ex2 = m.exclusion * m.exclusion;
     const std::size_t offset = std::hash<double>()(c.x() + 3 * c.y() + 7 * c.z());
     // The weights of positions [b, e) times `factor`, exponentials vectorised (eq. 9).
@@ -480,6 +530,18 @@ private:
       for (std::size_t t = b; t < e; ++t)
         if (w[Eigen::Index(t - b)] > negligible_weight) add(t, double(w[Eigen::Index(t - b)]) * factor);
     };
+    for (const auto& x : whole) add_node(x.first, x.second);
+    if (!whole.empty() && ex2 > 0) {
+      thread_local std::vector<Neighbor> near;
+      m.samples->radius_search(c, m.exclusion, near);
+      for (const auto& p : near) {
+        const std::uint32_t t = m_position[p.first];
+        auto it = std::upper_bound(whole.begin(), whole.end(), t, [&](std::uint32_t u, const std::pair<std::uint32_t, double>& x) {
+          return u < m_nodes[x.first].begin;
+        });
+        if (it != whole.begin() && t < m_nodes[(--it)->first].end) add(t, -it->second);
+      }
+    }
     for (const auto& x : modelled) {
       const Node& nd = m_nodes[x.first];
       const std::size_t size = nd.end - nd.begin;
@@ -506,6 +568,7 @@ private:
   }
 
   static constexpr float negligible_weight = 4.2e-18f;  // exp(-40)
+  static constexpr double max_log_weight_spread = 0.1;
 
   Sum_data m;
   int m_PP = 0;                         // the padded row length
@@ -516,7 +579,9 @@ private:
   std::vector<Vector3> m_points;        // the sample positions in tree order
   std::vector<std::uint32_t> m_leaf_begin;  // the first position of every leaf, and N
   std::vector<Node> m_nodes;
-  std::vector<float> m_mu, m_a;         // per node: mean, 1 / (H + 2 s_k^2) (padded, 0)
+  std::vector<float> m_mu, m_a, m_s2;   // per node: mean, 1 / (H + 2 s_k^2), s_k^2 (padded, 0)
+  std::vector<double> m_value_sum;      // per node: the sum of its members' values
+  std::vector<std::uint32_t> m_position;  // the position in tree order of every sample
 };
 
 // The sum that `prm` selects, over `d`.
