@@ -68,6 +68,15 @@ struct Sum_data
   double inv_h2 = 1;                 // 1 / h^2 of eq. (9)
   const double* values = nullptr;    // the values the sums average (stage two)
   const float* column(int k) const { return descriptors->data() + std::size_t(k) * N; }
+  // The seed of a query's systematic samples: a hash of the sample nearest to the base point
+  // c, so that the result is the same for a rotated, scaled or translated copy of the samples.
+  std::uint64_t query_seed(const Vector3& c) const
+  {
+    std::uint64_t z = std::uint64_t(samples->nearest(c).first) + 0x9e3779b97f4a7c15ULL;  // splitmix64
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  }
 };
 
 class Non_local_sum
@@ -222,7 +231,7 @@ private:
     std::size_t stride = 1;
     if (N > n_near + m_tail && m_tail > 0) {
       stride = (std::max<std::size_t>)(1, (N - n_near) / m_tail);
-      const std::size_t offset = std::hash<double>()(c.x() + 3 * c.y() + 7 * c.z()) % stride;
+      const std::size_t offset = std::size_t(m.query_seed(c) % stride);
       for (std::size_t j = offset; j < N; j += stride)
         if (!std::binary_search(cand.begin(), cand.begin() + n_near, std::uint32_t(j))) cand.push_back(std::uint32_t(j));
     } else if (N > n_near) {
@@ -517,7 +526,7 @@ private:
     std::sort(modelled.begin(), modelled.end());  // node order: deterministic sums
     std::sort(whole.begin(), whole.end());
     const double ex2 = m.exclusion * m.exclusion;
-    const std::size_t offset = std::hash<double>()(c.x() + 3 * c.y() + 7 * c.z());
+    const std::size_t offset = std::size_t(m.query_seed(c) >> 1);
     // The weights of positions [b, e) times `factor`, exponentials vectorised (eq. 9).
     auto take = [&](std::size_t b, std::size_t e, double factor) {
       thread_local Eigen::ArrayXf w;
