@@ -410,29 +410,25 @@ private:
         inv_h2_second = 1 / (h2 * h2);
         desc2.assign(std::size_t(P) * N, 0.f);
         const bool ok2 = NLPSS::internal::parallel_for<ConcurrencyTag>(
-            N,
-            [&](std::size_t i) {
-              thread_local std::vector<float> q, out;
-              q.resize(P); out.resize(P);
-              sample_descriptor(desc, i, q.data());
-              stage1->mean_descriptor(q.data(), base[i], out.data());
-              for (int k = 0; k < P; ++k) desc2[std::size_t(k) * N + i] = out[k];
-            },
-            NLPSS::internal::sub_callback(cb, f_scale, f_two), stage1->query_order());
+            stage1->block_count(), [&](std::size_t b) { stage1->block_mean_descriptors(b, base.data(), desc2.data()); },
+            NLPSS::internal::sub_callback(cb, f_scale, f_two));
         if (!ok2) throw NLPSS::Operation_cancelled();
         stage2 = NLPSS::internal::make_non_local_sum(sum_data(desc2, inv_h2_second), prm);
       }
       // The result at every sample: the non-local mean (eq. 5, 10) blended with the fallback.
+      const NLPSS::internal::Non_local_sum& last = prm.two_stage ? *stage2 : *stage1;
+      const double f_sums = f_two + 0.7 * (1 - f_two);
+      std::vector<NLPSS::Weighted_sum> sums(N);
+      if (!NLPSS::internal::parallel_for<ConcurrencyTag>(
+              last.block_count(), [&](std::size_t b) { last.block_sums(b, base.data(), sums.data()); },
+              NLPSS::internal::sub_callback(cb, f_two, f_sums)))
+        throw NLPSS::Operation_cancelled();
       mnl.resize(N); lambda.resize(N); fb_value.resize(N); result.resize(N); result_n.resize(N);
       const bool ok3 = NLPSS::internal::parallel_for<ConcurrencyTag>(
           N,
           [&](std::size_t i) {
-            thread_local std::vector<float> q;
-            q.resize(P);
-            sample_descriptor(prm.two_stage ? desc2 : desc, i, q.data());
-            const NLPSS::Weighted_sum sum = final_sum(q.data(), base[i]);
-            mnl[i] = sum.mean();
-            lambda[i] = confidence(sum.weight, base[i]);
+            mnl[i] = sums[i].mean();
+            lambda[i] = confidence(sums[i].weight, base[i]);
             result[i] = base[i] + mnl[i] * base_n[i];  // eq. (10)
             result_n[i] = base_n[i];
             fb_value[i] = 0;
@@ -443,7 +439,7 @@ private:
               result_n[i] = blend_normals(lambda[i], base_n[i], f.normal);
             }
           },
-          NLPSS::internal::sub_callback(cb, f_two, 1.0), (prm.two_stage ? stage2 : stage1)->query_order());
+          NLPSS::internal::sub_callback(cb, f_sums, 1.0), &S.spatial_order());
       if (!ok3) throw NLPSS::Operation_cancelled();
       if (interpolated) {
         height.resize(N);

@@ -53,6 +53,15 @@ struct Weighted_sum
 
 namespace internal {
 
+// A well-mixed 64-bit hash of v (splitmix64's finaliser): seeds of systematic samples.
+inline std::uint64_t splitmix64(std::uint64_t v)
+{
+  std::uint64_t z = v + 0x9e3779b97f4a7c15ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
 // What every sum is built over: the descriptors (P x N, structure of arrays), whether they are
 // compared also rotated by 180 degrees (the reversed grid), the samples and the radius of the
 // exclusion ball (samples closer than it to the base point get no weight), the similarity h
@@ -70,33 +79,53 @@ struct Sum_data
   const float* column(int k) const { return descriptors->data() + std::size_t(k) * N; }
   // The seed of a query's systematic samples: a hash of the sample nearest to the base point
   // c, so that the result is the same for a rotated, scaled or translated copy of the samples.
-  std::uint64_t query_seed(const Vector3& c) const
-  {
-    std::uint64_t z = std::uint64_t(samples->nearest(c).first) + 0x9e3779b97f4a7c15ULL;  // splitmix64
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
+  std::uint64_t query_seed(const Vector3& c) const { return splitmix64(samples->nearest(c).first); }
 };
 
 class Non_local_sum
 {
 public:
+  explicit Non_local_sum(const Sum_data& d) : m(d) {}
   virtual ~Non_local_sum() = default;
   // The sums of values[j] with weights exp(-||q - D_j||^2 / P * inv_h2) (eq. 8-9).
   virtual Weighted_sum sum(const float* q, const Vector3& c) const = 0;
   // The weighted mean of the descriptors, written to out (q itself where no weight).
   virtual void mean_descriptor(const float* q, const Vector3& c, float* out) const = 0;
-  // An order of the samples in which queries by their own descriptors touch the same memory
-  // one after the other (null: any order).
-  virtual const std::vector<std::uint32_t>* query_order() const { return nullptr; }
+
+  // The queries of the construction: every sample by its own descriptor D_i at its base point
+  // centres[i], run in blocks (by default one sample each; a sum may group samples of similar
+  // descriptors, so that what they visit is read once per block). Block b writes the sums of
+  // its samples i to out[i], or their mean descriptors to column i of out (P x N).
+  virtual std::size_t block_count() const { return m.N; }
+  virtual void block_sums(std::size_t b, const Vector3* centres, Weighted_sum* out) const
+  {
+    thread_local std::vector<float> q;
+    own_descriptor(b, q);
+    out[b] = sum(q.data(), centres[b]);
+  }
+  virtual void block_mean_descriptors(std::size_t b, const Vector3* centres, float* out) const
+  {
+    thread_local std::vector<float> q, r;
+    own_descriptor(b, q);
+    r.resize(m.P);
+    mean_descriptor(q.data(), centres[b], r.data());
+    for (int k = 0; k < m.P; ++k) out[std::size_t(k) * m.N + b] = r[k];
+  }
+
+protected:
+  void own_descriptor(std::size_t i, std::vector<float>& q) const
+  {
+    q.resize(m.P);
+    for (int k = 0; k < m.P; ++k) q[k] = m.column(k)[i];
+  }
+  Sum_data m;
 };
 
 // Every sample; the distance loop runs over the structure-of-arrays layout (vectorised).
 class Exact_sum : public Non_local_sum
 {
 public:
-  explicit Exact_sum(const Sum_data& d) : m(d) {}
+  explicit Exact_sum(const Sum_data& d) : Non_local_sum(d) {}
 
   Weighted_sum sum(const float* q, const Vector3& c) const override
   {
@@ -158,9 +187,6 @@ public:
       for (const auto& p : near) w[p.first] = 0;
     }
   }
-
-private:
-  Sum_data m;
 };
 
 // The `max_candidates` patches nearest to the query in an orthogonal PCA projection of the
@@ -174,7 +200,7 @@ class Indexed_sum : public Non_local_sum
 {
 public:
   Indexed_sum(const Sum_data& d, const Parameters& prm)
-    : m(d), m_PP(padded_size(d.P)), m_K(std::size_t(prm.max_candidates)), m_tail(std::size_t(prm.tail_samples))
+    : Non_local_sum(d), m_PP(padded_size(d.P)), m_K(std::size_t(prm.max_candidates)), m_tail(std::size_t(prm.tail_samples))
   {
     m_rows.assign(std::size_t(m_PP) * m.N, 0.f);
     for (std::size_t i = 0; i < m.N; ++i)
@@ -255,7 +281,6 @@ private:
     }
   }
 
-  Sum_data m;
   int m_PP;                   // the padded row length
   std::size_t m_K, m_tail;
   std::vector<float> m_rows;  // the descriptors row-major, padded
@@ -292,7 +317,7 @@ public:
   static constexpr std::size_t max_refinements = 192;
   static constexpr std::size_t sampled_members = 4096;
 
-  explicit Clustered_sum(const Sum_data& d) : m(d), m_H(double(d.P) / d.inv_h2)
+  explicit Clustered_sum(const Sum_data& d) : Non_local_sum(d), m_H(double(d.P) / d.inv_h2)
   {
     const std::size_t N = m.N;
     const int P = m.P;
@@ -311,17 +336,12 @@ public:
     // Members in a deterministic random order within every leaf, so that the first members of
     // a leaf are a random sample of it (and contiguous in memory).
     std::mt19937 rng(12345);
-    for (const std::uint32_t b : m_leaf_begin)
-      if (b < N) {
-        const std::uint32_t e = *std::upper_bound(m_leaf_begin.begin(), m_leaf_begin.end(), b);
-        std::shuffle(m_order.begin() + b, m_order.begin() + e, rng);
-      }
+    for (std::size_t l = 0; l + 1 < m_leaf_begin.size(); ++l)
+      std::shuffle(m_order.begin() + m_leaf_begin[l], m_order.begin() + m_leaf_begin[l + 1], rng);
     m_rows.assign(N * m_PP, 0.f);
-    m_points.resize(N);
     m_position.resize(N);
     for (std::size_t t = 0; t < N; ++t) {
       std::copy_n(&Y[std::size_t(m_order[t]) * P], P, &m_rows[t * m_PP]);
-      m_points[t] = m.samples->point(m_order[t]);
       m_position[m_order[t]] = std::uint32_t(t);
     }
     m_value_sum.assign(m_nodes.size(), 0.0);
@@ -333,32 +353,36 @@ public:
   Weighted_sum sum(const float* q, const Vector3& c) const override
   {
     Weighted_sum s;
-    run(q, c, [&](std::size_t t, double w) { s.add(w, m.values[m_order[t]]); },
-        [&](std::size_t id, double w) { s.add_group(w, m_nodes[id].size(), m_value_sum[id]); });
+    const float* y = rotated_query(q);
+    run(y, 1, &c, leaf_of(c), &s, nullptr, 0);
     return s;
   }
 
-  const std::vector<std::uint32_t>* query_order() const override { return &m_order; }
-
   void mean_descriptor(const float* q, const Vector3& c, float* out) const override
   {
-    thread_local Eigen::VectorXd acc;
-    const int P = m.P;
-    acc.setZero(P);
-    double sw = 0;
-    run(q, c, [&](std::size_t t, double w) {
-      sw += w;
-      const float* r = &m_rows[t * m_PP];
-      for (int k = 0; k < P; ++k) acc[k] += w * r[k];
-    }, [&](std::size_t id, double w) {
-      const double wn = w * m_nodes[id].size();
-      sw += wn;
-      const float* mu = &m_mu[id * m_PP];
-      for (int k = 0; k < P; ++k) acc[k] += wn * mu[k];
-    });
-    if (!(sw > 0)) { std::copy_n(q, P, out); return; }
-    const Eigen::VectorXf mean_y = (acc / sw).cast<float>();
-    Eigen::Map<Eigen::VectorXf>(out, P) = m_R * mean_y;  // back from the principal axes
+    const float* y = rotated_query(q);
+    run(y, 1, &c, leaf_of(c), nullptr, out, 1);
+  }
+
+  // The blocks are the leaves: up to leaf_size samples of similar descriptors, one plan.
+  std::size_t block_count() const override { return m_leaf_begin.size() - 1; }
+
+  void block_sums(std::size_t b, const Vector3* centres, Weighted_sum* out) const override
+  {
+    thread_local std::vector<Weighted_sum> s;
+    thread_local std::vector<Vector3> c;
+    block_centres(b, centres, c);
+    s.assign(c.size(), Weighted_sum());
+    run(&m_rows[std::size_t(m_leaf_begin[b]) * m_PP], c.size(), c.data(), b, s.data(), nullptr, 0);
+    for (std::size_t a = 0; a < c.size(); ++a) out[m_order[m_leaf_begin[b] + a]] = s[a];
+  }
+
+  void block_mean_descriptors(std::size_t b, const Vector3* centres, float* out) const override
+  {
+    thread_local std::vector<Vector3> c;
+    block_centres(b, centres, c);
+    run(&m_rows[std::size_t(m_leaf_begin[b]) * m_PP], c.size(), c.data(), b, nullptr, out, m.N,
+        &m_order[m_leaf_begin[b]]);
   }
 
 private:
@@ -369,6 +393,16 @@ private:
     std::uint32_t first_leaf = 0, last_leaf = 0;  // the leaves below, [first, last)
     double log_norm = 0;                 // sum_k log((1 + 2 s_k^2 / H)^(-1/2))
     double size() const { return double(end - begin); }
+  };
+
+  // What a block of queries sums: positions [begin, end) with their sampling factor (1 for
+  // the leaves summed exactly), and the nodes taken whole.
+  struct Plan
+  {
+    struct Range { std::uint32_t begin, end, offset; float factor; };  // offset: in the candidates
+    std::vector<Range> ranges;
+    std::vector<std::uint32_t> whole;
+    std::uint32_t candidates = 0;
   };
 
   // The node over m_order[b, e) and its subtree; returns its index.
@@ -421,53 +455,67 @@ private:
     return id;
   }
 
-  // Calls add(t, w) for the samples outside the exclusion ball that the sum takes (position t
-  // in tree order), w their weight times their sampling stride, and add_node(id, w) for the
-  // nodes taken whole, w the modelled weight of each member (the samples of the exclusion ball
-  // in such nodes are then removed by add(t, -w)).
-  template <class Add, class Add_node>
-  void run(const float* q, const Vector3& c, const Add& add, const Add_node& add_node) const
+  // q in the principal axes, padded (thread-local storage).
+  const float* rotated_query(const float* q) const
   {
-    const int P = m.P, PP = m_PP;
-    thread_local Eigen::VectorXf yq, yr;
-    thread_local std::vector<std::pair<std::uint32_t, double>> frontier;
-    thread_local std::vector<std::pair<std::uint32_t, double>> modelled;  // node, weight per member
-    if (m_nodes.empty()) return;
-    const Eigen::Map<const Eigen::VectorXf> qm(q, P);
-    yq.setZero(PP);
-    yq.head(P) = m_R.transpose() * qm;
-    const float* yr_data = nullptr;
-    if (m.rotations) {
-      yr.setZero(PP);
-      yr.head(P) = m_R.transpose() * qm.reverse();
-      yr_data = yr.data();
-    }
-    const float scale = float(1 / m_H);
+    thread_local Eigen::VectorXf y;
+    y.setZero(m_PP);
+    y.head(m.P) = m_R.transpose() * Eigen::Map<const Eigen::VectorXf>(q, m.P);
+    return y.data();
+  }
+  // The leaf of the sample nearest to c: the block whose plan a single query at c shares.
+  std::size_t leaf_of(const Vector3& c) const
+  {
+    const std::uint32_t t = m_position[m.samples->nearest(c).first];
+    return std::size_t(std::upper_bound(m_leaf_begin.begin(), m_leaf_begin.end(), t) - m_leaf_begin.begin()) - 1;
+  }
+  void block_centres(std::size_t b, const Vector3* centres, std::vector<Vector3>& c) const
+  {
+    c.clear();
+    for (std::uint32_t t = m_leaf_begin[b]; t < m_leaf_begin[b + 1]; ++t) c.push_back(centres[m_order[t]]);
+  }
+
+  // The plan for queries modelled by the Gaussian of mean y (principal axes, padded) and
+  // per-coordinate variance s2 (null: one query), against the nodes' models (the expectation
+  // of the weight between two Gaussians: their variances add). From the root, the node of
+  // largest modelled weight is split, at most max_refinements times; the heaviest leaves are
+  // summed exactly, the nodes over which the log-weight hardly varies are taken whole, the
+  // others are sampled in proportion to their modelled weights.
+  void make_plan(const float* y, const float* yr, const float* s2, std::uint64_t seed, Plan& plan) const
+  {
+    const int PP = m_PP;
+    thread_local std::vector<std::pair<std::uint32_t, double>> frontier, modelled;  // node, weight per member
+    thread_local Eigen::ArrayXf a, s;
     using Map = Eigen::Map<const Eigen::ArrayXf>;
+    const Map yq(y, PP);
     auto model_weight = [&](std::size_t id) {
-      const Map mu(&m_mu[id * PP], PP), a(&m_a[id * PP], PP);
-      float e1 = (a * (yq.array() - mu).square()).sum();
-      if (yr_data) e1 = (std::min)(e1, (a * (yr.array() - mu).square()).sum());
-      const double ex = double(e1) - m_nodes[id].log_norm;
+      const Map mu(&m_mu[id * PP], PP);
+      double log_norm = m_nodes[id].log_norm;
+      if (s2) {
+        s = Map(&m_s2[id * PP], PP) + Map(s2, PP);
+        a = 1 / (m_H + 2 * s);
+        log_norm = -0.5 * (2 * s / float(m_H)).log1p().sum();
+      } else {
+        a = Map(&m_a[id * PP], PP);
+      }
+      float e1 = (a * (yq - mu).square()).sum();
+      if (yr) e1 = (std::min)(e1, (a * (Map(yr, PP) - mu).square()).sum());
+      const double ex = double(e1) - log_norm;
       return ex < 40 ? std::exp(-ex) : 0.0;
     };
-    // The variance of the log-weight -||y - q||^2 / H over the node's Gaussian model, for the
-    // closer rotation of the query: sum_k (4 (q_k - mu_k)^2 s_k^2 + 2 s_k^4) / H^2.
+    // The variance of the log-weight -||y - q||^2 / H over the node's members for the queries
+    // (the closer rotation): sum_k (4 ((q_k - mu_k)^2 + s2_k) s_k^2 + 2 s_k^4) / H^2.
     auto log_weight_variance = [&](std::size_t id) {
-      const Map mu(&m_mu[id * PP], PP), s2(&m_s2[id * PP], PP);
-      const float d1 = (yq.array() - mu).square().sum();
-      const bool rotated = yr_data && (yr.array() - mu).square().sum() < d1;
-      const Map y(rotated ? yr.data() : yq.data(), PP);
-      const float v = (4 * (y - mu).square() * s2 + 2 * s2.square()).sum();
+      const Map mu(&m_mu[id * PP], PP), sn(&m_s2[id * PP], PP);
+      const bool rotated = yr && (Map(yr, PP) - mu).square().sum() < (yq - mu).square().sum();
+      const Map z(rotated ? yr : y, PP);
+      const float v = s2 ? (4 * ((z - mu).square() + Map(s2, PP)) * sn + 2 * sn.square()).sum()
+                         : (4 * (z - mu).square() * sn + 2 * sn.square()).sum();
       return double(v) / (m_H * m_H);
     };
-    // Refinement by weight: the modelled node of largest weight is replaced by its children
-    // until it is a leaf or `max_refinements` nodes were split, so that the cost of a query
-    // does not grow with the number of samples. `modelled` holds the leaves met on the way,
-    // `frontier` (a heap by weight) the other modelled nodes.
-    auto lighter = [&](const std::pair<std::uint32_t, double>& x, const std::pair<std::uint32_t, double>& y) {
-      const double mx = x.second * m_nodes[x.first].size(), my = y.second * m_nodes[y.first].size();
-      return mx < my || (mx == my && x.first > y.first);
+    auto mass = [&](const std::pair<std::uint32_t, double>& x) { return x.second * m_nodes[x.first].size(); };
+    auto lighter = [&](const std::pair<std::uint32_t, double>& x, const std::pair<std::uint32_t, double>& z) {
+      return mass(x) < mass(z) || (mass(x) == mass(z) && x.first > z.first);
     };
     modelled.clear();
     frontier.clear();
@@ -490,12 +538,13 @@ private:
     }
     modelled.insert(modelled.end(), frontier.begin(), frontier.end());
     double total = 0;
-    for (const auto& x : modelled) total += x.second * m_nodes[x.first].size();
-    // The heaviest leaves, summed exactly; the other nodes, sampled.
-    auto mass = [&](const std::pair<std::uint32_t, double>& x) { return x.second * m_nodes[x.first].size(); };
-    std::sort(modelled.begin(), modelled.end(), [&](const auto& x, const auto& y) {
-      return mass(x) > mass(y) || (mass(x) == mass(y) && x.first < y.first);
+    for (const auto& x : modelled) total += mass(x);
+    std::sort(modelled.begin(), modelled.end(), [&](const auto& x, const auto& z) {
+      return mass(x) > mass(z) || (mass(x) == mass(z) && x.first < z.first);
     });
+    // The heaviest leaves, exactly.
+    plan.ranges.clear();
+    plan.whole.clear();
     double covered = 0;
     std::size_t members = 0, n_exact = 0;
     for (std::size_t h = 0; h < modelled.size() && covered < exact_share * total; ++h) {
@@ -504,88 +553,181 @@ private:
       if (members + (nd.end - nd.begin) > max_exact_members) break;
       members += nd.end - nd.begin;
       covered += mass(modelled[h]);
+      plan.ranges.push_back({nd.begin, nd.end, 0, 1.f});
       std::swap(modelled[n_exact++], modelled[h]);
     }
-    // The other nodes: taken whole where the weight hardly varies over their members (the
-    // standard deviation of its logarithm below max_log_weight_spread under the node's model:
-    // where all patches are alike, a sample would only add noise), else sampled.
-    thread_local std::vector<std::pair<std::uint32_t, double>> whole;
-    whole.clear();
+    // The other nodes: whole where the weight hardly varies over their members (where all
+    // patches are alike, a sample would only add noise), else sampled.
     double rest = 0;
     std::size_t n_sampled = n_exact;
     for (std::size_t h = n_exact; h < modelled.size(); ++h) {
       if (log_weight_variance(modelled[h].first) < max_log_weight_spread * max_log_weight_spread) {
-        whole.push_back(modelled[h]);
+        plan.whole.push_back(modelled[h].first);
       } else {
         rest += mass(modelled[h]);
         modelled[n_sampled++] = modelled[h];
       }
     }
-    modelled.resize(n_sampled);
-    for (std::size_t h = 0; h < n_exact; ++h) modelled[h].second = -1;  // marks the exact ones
-    std::sort(modelled.begin(), modelled.end());  // node order: deterministic sums
-    std::sort(whole.begin(), whole.end());
-    const double ex2 = m.exclusion * m.exclusion;
-    const std::size_t offset = std::size_t(m.query_seed(c) >> 1);
-    // The weights of positions [b, e) times `factor`, exponentials vectorised (eq. 9).
-    auto take = [&](std::size_t b, std::size_t e, double factor) {
-      thread_local Eigen::ArrayXf w;
-      w.resize(Eigen::Index(e - b));
-      for (std::size_t t = b; t < e; ++t) {
-        const bool excluded = ex2 > 0 && (m_points[t] - c).squaredNorm() < ex2;
-        w[Eigen::Index(t - b)] = excluded ? 1e30f : squared_distance(&m_rows[t * PP], yq.data(), yr_data, PP) * scale;
-      }
-      w = (-w).exp();
-      for (std::size_t t = b; t < e; ++t)
-        if (w[Eigen::Index(t - b)] > negligible_weight) add(t, double(w[Eigen::Index(t - b)]) * factor);
-    };
-    for (const auto& x : whole) add_node(x.first, x.second);
-    if (!whole.empty() && ex2 > 0) {
-      thread_local std::vector<Neighbor> near;
-      m.samples->radius_search(c, m.exclusion, near);
-      for (const auto& p : near) {
-        const std::uint32_t t = m_position[p.first];
-        auto it = std::upper_bound(whole.begin(), whole.end(), t, [&](std::uint32_t u, const std::pair<std::uint32_t, double>& x) {
-          return u < m_nodes[x.first].begin;
-        });
-        if (it != whole.begin() && t < m_nodes[(--it)->first].end) add(t, -it->second);
-      }
-    }
-    for (const auto& x : modelled) {
-      const Node& nd = m_nodes[x.first];
-      const std::size_t size = nd.end - nd.begin;
-      if (x.second < 0) {  // summed exactly
-        take(nd.begin, nd.end, 1.0);
-        continue;
-      }
-      // Samples in proportion to the estimated weight, at least one: the first members of
-      // its leaves (random within a leaf), of every leaf or of every stride-th one.
-      const double k = std::ceil(double(sampled_members) * x.second * double(size) / (std::max)(rest, 1e-300));
+    std::sort(plan.whole.begin(), plan.whole.end(), [&](std::uint32_t u, std::uint32_t v) { return m_nodes[u].begin < m_nodes[v].begin; });
+    const std::size_t offset = std::size_t(seed >> 1);
+    for (std::size_t h = n_exact; h < n_sampled; ++h) {
+      const Node& nd = m_nodes[modelled[h].first];
+      // Samples in proportion to the estimated weight, at least one: the first members of its
+      // leaves (random within a leaf), of every leaf or of every stride-th one, from a start
+      // that depends on the block (cyclically), so that the errors of the blocks are independent.
+      const double k = std::ceil(double(sampled_members) * mass(modelled[h]) / (std::max)(rest, 1e-300));
       const std::size_t L = nd.last_leaf - nd.first_leaf;
       const std::size_t per_leaf = std::size_t(std::ceil((std::max)(k, 1.0) / double(L)));
       const std::size_t leaf_stride = per_leaf > 1 ? 1 : (std::max<std::size_t>)(1, std::size_t(double(L) / (std::max)(k, 1.0)));
       for (std::size_t l = nd.first_leaf + (leaf_stride > 1 ? offset % leaf_stride : 0); l < nd.last_leaf; l += leaf_stride) {
-        const std::size_t b = m_leaf_begin[l], n_leaf = m_leaf_begin[l + 1] - b, j = (std::min)(per_leaf, n_leaf);
-        const double factor = double(n_leaf) / double(j) * double(leaf_stride);
-        // j consecutive members from a start that depends on the query (cyclically): every
-        // member is sampled by some queries, so the errors of the queries are independent.
-        const std::size_t start = (offset / 7 + l * 2654435761u) % n_leaf, stop = start + j;
-        take(b + start, b + (std::min)(stop, n_leaf), factor);
-        if (stop > n_leaf) take(b, b + (stop - n_leaf), factor);
+        const std::uint32_t b = m_leaf_begin[l], n_leaf = m_leaf_begin[l + 1] - b;
+        const std::uint32_t j = std::uint32_t((std::min<std::size_t>)(per_leaf, n_leaf));
+        const float factor = float(double(n_leaf) / double(j) * double(leaf_stride));
+        const std::uint32_t start = std::uint32_t((offset / 7 + l * 2654435761u) % n_leaf), stop = start + j;
+        plan.ranges.push_back({b + start, b + (std::min)(stop, n_leaf), 0, factor});
+        if (stop > n_leaf) plan.ranges.push_back({b, b + (stop - n_leaf), 0, factor});
       }
+    }
+    std::sort(plan.ranges.begin(), plan.ranges.end(), [](const auto& u, const auto& v) { return u.begin < v.begin; });
+    plan.candidates = 0;
+    for (auto& r : plan.ranges) { r.offset = plan.candidates; plan.candidates += r.end - r.begin; }
+  }
+
+  // The queries Y (n rows of m_PP floats in the principal axes) at base points c, planned as
+  // block `block` (one query: its own Gaussian; several: the mean and variance of the rows).
+  // Writes their sums to sums[a], or their mean descriptors (original axes) to
+  // out[k * stride + a] (out[k * stride + rows[a]] if rows is given).
+  void run(const float* Y, std::size_t n, const Vector3* c, std::size_t block, Weighted_sum* sums, float* out,
+           std::size_t stride, const std::uint32_t* rows = nullptr) const
+  {
+    const int P = m.P, PP = m_PP;
+    using Matrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    const Eigen::Map<const Matrix> Q(Y, Eigen::Index(n), PP);
+    thread_local Matrix Qr, C, D, Dr;
+    thread_local Eigen::VectorXf mean, var;
+    thread_local Plan plan;
+    mean = Q.colwise().mean().transpose();
+    if (m.rotations) {  // the reversed grids, in the principal axes
+      Qr.resize(Eigen::Index(n), PP);
+      Qr.setZero();
+      Qr.leftCols(P) = (Q.leftCols(P) * m_R.transpose()).rowwise().reverse() * m_R;
+    }
+    thread_local Eigen::VectorXf mean_r;
+    if (m.rotations) mean_r = Qr.colwise().mean().transpose();
+    if (n > 1) var = (Q.rowwise() - mean.transpose()).colwise().squaredNorm().transpose() / float(n);
+    make_plan(mean.data(), m.rotations ? mean_r.data() : nullptr, n > 1 ? var.data() : nullptr, splitmix64(block), plan);
+    // The candidates' rows, centred on the queries' mean (less cancellation in the distances).
+    const Eigen::Index M = plan.candidates;
+    C.resize(M, PP);
+    thread_local std::vector<float> factor;
+    thread_local std::vector<double> value;
+    factor.resize(M);
+    if (sums) value.resize(M);
+    for (const auto& r : plan.ranges)
+      for (std::uint32_t t = r.begin; t < r.end; ++t) {
+        const Eigen::Index j = r.offset + (t - r.begin);
+        C.row(j) = Eigen::Map<const Eigen::RowVectorXf>(&m_rows[std::size_t(t) * PP], PP) - mean.transpose();
+        factor[j] = r.factor;
+        if (sums) value[j] = m.values[m_order[t]];
+      }
+    // ||q - y||^2 = |q|^2 + |y|^2 - 2 q.y as a matrix product: each row read once per block.
+    const Eigen::VectorXf cn = C.rowwise().squaredNorm();
+    auto distances = [&](const auto& Qm, Matrix& out_d) {
+      const Matrix Qc = Qm.rowwise() - mean.transpose();
+      out_d.noalias() = -2 * Qc * C.transpose();
+      out_d.colwise() += Qc.rowwise().squaredNorm();
+      out_d.rowwise() += cn.transpose();
+    };
+    distances(Q, D);
+    if (m.rotations) { distances(Qr, Dr); D = D.cwiseMin(Dr); }
+    const float scale = float(1 / m_H);
+    D = (-(D.array().max(0.f) * scale)).exp().matrix();  // eq. (9)
+    D = (D.array() > negligible_weight).select(D.array(), 0.f).matrix();
+    D.array().rowwise() *= Eigen::Map<const Eigen::ArrayXf>(factor.data(), M).transpose();
+    // The exclusion balls: no weight for the samples around each query's base point.
+    thread_local std::vector<Neighbor> near;
+    thread_local std::vector<std::vector<std::uint32_t>> excluded;
+    excluded.resize(n);
+    for (std::size_t a = 0; a < n; ++a) {
+      excluded[a].clear();
+      if (!(m.exclusion > 0)) continue;
+      m.samples->radius_search(c[a], m.exclusion, near);
+      for (const auto& p : near) {
+        const std::uint32_t t = m_position[p.first];
+        excluded[a].push_back(t);
+        auto it = std::upper_bound(plan.ranges.begin(), plan.ranges.end(), t, [](std::uint32_t u, const typename Plan::Range& r) { return u < r.begin; });
+        if (it != plan.ranges.begin() && t < (--it)->end) D(Eigen::Index(a), it->offset + (t - it->begin)) = 0;
+      }
+    }
+    // The nodes taken whole, for each query by its own modelled weight, minus their members in
+    // its exclusion ball.
+    thread_local std::vector<double> wn;
+    auto whole_weights = [&](std::size_t a) {
+      wn.clear();
+      using Map = Eigen::Map<const Eigen::ArrayXf>;
+      for (const std::uint32_t id : plan.whole) {
+        const Map mu(&m_mu[id * PP], PP), aa(&m_a[id * PP], PP);
+        float e1 = (aa * (Q.row(Eigen::Index(a)).transpose().array() - mu).square()).sum();
+        if (m.rotations) e1 = (std::min)(e1, (aa * (Qr.row(Eigen::Index(a)).transpose().array() - mu).square()).sum());
+        const double ex = double(e1) - m_nodes[id].log_norm;
+        wn.push_back(ex < 40 ? std::exp(-ex) : 0.0);
+      }
+    };
+    // The whole node holding position t (index into plan.whole), or -1.
+    auto whole_of = [&](std::uint32_t t) {
+      auto it = std::upper_bound(plan.whole.begin(), plan.whole.end(), t, [&](std::uint32_t u, std::uint32_t id) { return u < m_nodes[id].begin; });
+      if (it == plan.whole.begin() || t >= m_nodes[*(it - 1)].end) return std::ptrdiff_t(-1);
+      return std::ptrdiff_t(it - 1 - plan.whole.begin());
+    };
+    if (sums) {
+      for (std::size_t a = 0; a < n; ++a) {
+        Weighted_sum s;
+        for (Eigen::Index j = 0; j < M; ++j) {
+          const double w = D(Eigen::Index(a), j);
+          if (w > 0) s.add(w, value[j]);
+        }
+        whole_weights(a);
+        for (std::size_t h = 0; h < plan.whole.size(); ++h) s.add_group(wn[h], m_nodes[plan.whole[h]].size(), m_value_sum[plan.whole[h]]);
+        for (const std::uint32_t t : excluded[a]) {
+          const std::ptrdiff_t h = whole_of(t);
+          if (h >= 0) s.add(-wn[std::size_t(h)], m.values[m_order[t]]);
+        }
+        sums[a] = s;
+      }
+      return;
+    }
+    Matrix acc = D * C;  // sum_j w_j (y_j - mean)
+    Eigen::VectorXd sw = D.cast<double>().rowwise().sum();
+    for (std::size_t a = 0; a < n; ++a) {
+      Eigen::VectorXd accd = acc.row(Eigen::Index(a)).transpose().cast<double>() + sw[Eigen::Index(a)] * mean.cast<double>();
+      whole_weights(a);
+      for (std::size_t h = 0; h < plan.whole.size(); ++h) {
+        const double w = wn[h] * m_nodes[plan.whole[h]].size();
+        sw[Eigen::Index(a)] += w;
+        accd += w * Eigen::Map<const Eigen::VectorXf>(&m_mu[std::size_t(plan.whole[h]) * PP], PP).cast<double>();
+      }
+      for (const std::uint32_t t : excluded[a]) {
+        const std::ptrdiff_t h = whole_of(t);
+        if (h < 0) continue;
+        sw[Eigen::Index(a)] -= wn[std::size_t(h)];
+        accd -= wn[std::size_t(h)] * Eigen::Map<const Eigen::VectorXf>(&m_rows[std::size_t(t) * PP], PP).cast<double>();
+      }
+      const std::size_t col = rows ? rows[a] : a;
+      Eigen::VectorXf o(P);
+      if (!(sw[Eigen::Index(a)] > 0)) o = m_R * Q.row(Eigen::Index(a)).head(P).transpose();  // no weight: the query
+      else o = m_R * (accd.head(P) / sw[Eigen::Index(a)]).cast<float>();  // back from the principal axes
+      for (int k = 0; k < P; ++k) out[std::size_t(k) * stride + col] = o[k];
     }
   }
 
   static constexpr float negligible_weight = 4.2e-18f;  // exp(-40)
   static constexpr double max_log_weight_spread = 0.1;
 
-  Sum_data m;
-  int m_PP = 0;                         // the padded row length
   double m_H;                           // h^2 (2n+1)^2
+  int m_PP = 0;                         // the padded row length
   Eigen::MatrixXf m_R;                  // the principal axes (columns)
   std::vector<std::uint32_t> m_order;   // the samples in tree order
   std::vector<float> m_rows;            // the rotated descriptors in tree order, row-major, padded
-  std::vector<Vector3> m_points;        // the sample positions in tree order
   std::vector<std::uint32_t> m_leaf_begin;  // the first position of every leaf, and N
   std::vector<Node> m_nodes;
   std::vector<float> m_mu, m_a, m_s2;   // per node: mean, 1 / (H + 2 s_k^2), s_k^2 (padded, 0)
