@@ -152,16 +152,16 @@ public:
   /// Estimated noise of the samples (MAD of their residuals to S_t1, before averaging).
   double estimated_sample_noise() const { return m->sigma_sample; }
   /// m(p_i) of eq. (4).
-  double displacement(std::size_t i) const { return m->disp[i]; }
+  double displacement(std::size_t i) const { return m->disp[m->internal[i]]; }
   /// Pi^t0(p_i), the base point of sample i.
-  const Vector3& base_point(std::size_t i) const { return m->base[i]; }
+  const Vector3& base_point(std::size_t i) const { return m->base[m->internal[i]]; }
   /// n^t0 at the base point of sample i.
-  const Vector3& base_normal(std::size_t i) const { return m->base_n[i]; }
+  const Vector3& base_normal(std::size_t i) const { return m->base_n[m->internal[i]]; }
   /// The descriptor of sample i (P = (2n+1)^2 values, row-major in the rotated frame).
   std::vector<float> descriptor(std::size_t i) const
   {
     std::vector<float> d(m->P);
-    for (int k = 0; k < m->P; ++k) d[k] = m->desc[std::size_t(k) * m->N + i];
+    m->sample_descriptor(m->desc, m->internal[i], d.data());
     return d;
   }
 
@@ -184,13 +184,13 @@ public:
     thread_local std::vector<float> d, q;
     d.resize(m->P);
     q.resize(m->P);
-    const NLPSS::Neighbor nn = m->samples->nearest(x);
+    const NLPSS::Neighbor nn = m->work->nearest(x);
     if (nn.second == 0 && m->prm.two_stage) {
       // At a sample, its own (leave-one-out) stage-one descriptor, as in project_sample().
       m->sample_descriptor(m->desc2, nn.first, q.data());
     } else {
       {
-        typename LocalModel::Leave_out guard(*m->samples, m->prm.leave_one_out && nn.second == 0 ? std::size_t(nn.first) : std::size_t(-1));
+        typename LocalModel::Leave_out guard(*m->work, m->prm.leave_one_out && nn.second == 0 ? std::size_t(nn.first) : std::size_t(-1));
         m->patches.compute(c.point, c.normal, d.data(), 1);
       }
       m->final_descriptor(d.data(), c.point, q.data());
@@ -237,8 +237,9 @@ public:
 
   /// The result at sample i, computed by the construction (equal to `project(point(i))` with
   /// `Evaluation::exact`).
-  NLPSS::PSS_projection project_sample(std::size_t i) const
+  NLPSS::PSS_projection project_sample(std::size_t user_index) const
   {
+    const std::size_t i = m->internal[user_index];
     NLPSS::PSS_projection r;
     r.point = m->result[i];
     r.normal = m->result_n[i];
@@ -247,18 +248,22 @@ public:
     return r;
   }
   /// m_NL(p_i), the non-local mean alone (eq. 5).
-  double non_local_displacement(std::size_t i) const { return m->mnl[i]; }
+  double non_local_displacement(std::size_t i) const { return m->mnl[m->internal[i]]; }
   /// The share lambda of the non-local term in the result at sample i (1 - lambda is the
   /// fallback's).
-  double confidence(std::size_t i) const { return m->lambda[i]; }
+  double confidence(std::size_t i) const { return m->lambda[m->internal[i]]; }
   /// f(p_i), the signed distance from p_i to the result: lambda (m(p_i) - m_NL(p_i)) +
   /// (1 - lambda) f^t_f(p_i). The outlier score of eq.\ (13) is its absolute value.
-  double value_at_sample(std::size_t i) const
-  { return m->lambda[i] * (m->disp[i] - m->mnl[i]) + (1 - m->lambda[i]) * m->fb_value[i]; }
+  double value_at_sample(std::size_t user_index) const
+  {
+    const std::size_t i = m->internal[user_index];
+    return m->lambda[i] * (m->disp[i] - m->mnl[i]) + (1 - m->lambda[i]) * m->fb_value[i];
+  }
 
   /// The normalised similarity weights w_NL(p_i, p_j) of all samples j for sample i (paper Fig. 4).
-  std::vector<double> weights_of_sample(std::size_t i) const
+  std::vector<double> weights_of_sample(std::size_t user_index) const
   {
+    const std::size_t i = m->internal[user_index];
     std::vector<double> w;
     std::vector<float> q(m->P);
     const bool two = m->prm.two_stage;
@@ -266,8 +271,9 @@ public:
     NLPSS::internal::Exact_sum(m->sum_data(two ? m->desc2 : m->desc, two ? m->inv_h2_second : m->inv_h2)).weights(q.data(), m->base[i], w);
     double s = 0;
     for (double x : w) s += x;
-    for (double& x : w) x /= s;
-    return w;
+    std::vector<double> r(w.size());
+    for (std::size_t j = 0; j < w.size(); ++j) r[j] = w[m->internal[j]] / s;
+    return r;
   }
 
   // ---- kernel-typed interface ---------------------------------------------------
@@ -291,6 +297,11 @@ private:
   {
     std::shared_ptr<const PSS_sample_set_3> samples;
     NLPSS::Parameters prm;
+    // The samples in a spatial order (`PSS_sample_set_3::spatially_ordered()`), which the
+    // models and every per-sample array below use; internal[i] is the position of the user's
+    // sample i there.
+    std::shared_ptr<const PSS_sample_set_3> work;
+    std::vector<std::uint32_t> internal;
     LocalModel coarse, fine, fallback;
     NLPSS::internal::Patch_descriptor<LocalModel> patches;
     NLPSS::Scale_selection fallback_selection;
@@ -339,9 +350,10 @@ private:
     }
 
     State(std::shared_ptr<const PSS_sample_set_3> s, const NLPSS::Parameters& p)
-      : samples(std::move(s)), prm(p),
-        coarse(coarse_samples(checked(samples, p), p), NLPSS::Length::absolute(p.t0.resolve(samples->average_spacing()))),
-        fine(samples, p.t1), fallback(fine), patches(coarse, fine, p, patch_side(p, fine, coarse))
+      : samples(std::move(s)), prm(p), work(PSS_sample_set_3::spatially_ordered(*checked(samples, p))),
+        internal(inverse(samples->spatial_order())),
+        coarse(coarse_samples(work, p), NLPSS::Length::absolute(p.t0.resolve(work->average_spacing()))),
+        fine(work, p.t1), fallback(fine), patches(coarse, fine, p, patch_side(p, fine, coarse))
     {
       const double sp = samples->average_spacing();
       P = patches.size();
@@ -355,6 +367,14 @@ private:
     // on noisy input; the projection converges linearly, about 25 times closer per
     // iteration): far below the noise and the detail.
     static constexpr double projection_tolerance = 1e-5;
+    static constexpr double coarse_pool_radius = 1.3;  // in units of t0
+
+    static std::vector<std::uint32_t> inverse(const std::vector<std::uint32_t>& order)
+    {
+      std::vector<std::uint32_t> r(order.size());
+      for (std::size_t k = 0; k < order.size(); ++k) r[order[k]] = std::uint32_t(k);
+      return r;
+    }
 
     NLPSS::internal::Sum_data sum_data(const std::vector<float>& D, double ih2) const
     {
@@ -365,7 +385,7 @@ private:
       d.N = N;
       d.P = P;
       d.rotations = patches.compares_rotations();
-      d.samples = samples.get();
+      d.samples = work.get();
       d.exclusion = exclusion;
       return d;
     }
@@ -376,10 +396,16 @@ private:
       const double f_base = prm.two_stage ? 0.45 : 0.6, f_scale = f_base + 0.05, f_two = prm.two_stage ? 0.75 : f_scale;
       base.resize(N); base_n.resize(N); base_flags.resize(N); disp.resize(N); value.resize(N);
       desc.assign(std::size_t(P) * N, 0.f);
-      const PSS_sample_set_3& S = *samples;
+      const PSS_sample_set_3& S = *work;  // in spatial order: the loops run in it
       const bool ok = NLPSS::internal::parallel_for<ConcurrencyTag>(
           N,
           [&](std::size_t i) {
+            // One search of the coarse samples for the projection's iterations and the
+            // leave-one-out fit at its end (within the noise of p_i, far less than t0 / 4).
+            thread_local NLPSS::internal::Neighbor_pool pool;
+            thread_local std::vector<NLPSS::Neighbor> found;
+            pool.fill(coarse.samples(), S.point(i), coarse_pool_radius * coarse.scale(), found);
+            NLPSS::internal::Fit_context pooled(coarse.samples(), pool);
             const NLPSS::PSS_projection c = coarse.project(S.point(i));
             base[i] = c.point;
             base_n[i] = c.normal;
@@ -396,7 +422,7 @@ private:
             const int centre = P / 2;
             value[i] = prm.estimator == NLPSS::Estimator::displacement ? disp[i] : -double(desc[std::size_t(centre) * N + i]);
           },
-          NLPSS::internal::sub_callback(cb, 0, f_base), &S.spatial_order());
+          NLPSS::internal::sub_callback(cb, 0, f_base));
       if (!ok) throw NLPSS::Operation_cancelled();
       select_fallback();
       if (cb && !cb(f_scale)) throw NLPSS::Operation_cancelled();
@@ -439,7 +465,7 @@ private:
               result_n[i] = blend_normals(lambda[i], base_n[i], f.normal);
             }
           },
-          NLPSS::internal::sub_callback(cb, f_sums, 1.0), &S.spatial_order());
+          NLPSS::internal::sub_callback(cb, f_sums, 1.0));
       if (!ok3) throw NLPSS::Operation_cancelled();
       if (interpolated) {
         height.resize(N);
@@ -465,14 +491,15 @@ private:
     // spacings (ratio sqrt 2) on about 4000 samples, their footprints on S_t0.
     void select_fallback()
     {
-      const PSS_sample_set_3& S = *samples;
+      const PSS_sample_set_3& S = *work;
       std::vector<double> candidates;
       if (prm.fallback_scale) {
         candidates.push_back(prm.fallback_scale->resolve(S.average_spacing()));
       } else {
         for (double t = 2; t < 23; t *= std::sqrt(2.0)) candidates.push_back(t * S.average_spacing());
       }
-      const std::vector<std::size_t> queries = NLPSS::internal::query_samples(N, 4000);
+      std::vector<std::size_t> queries = NLPSS::internal::query_samples(N, 4000);
+      for (std::size_t& q : queries) q = internal[q];  // the same samples whatever the order
       NLPSS::internal::Independent_normals normals;
       normals.build<ConcurrencyTag>(S, 18);
       std::vector<Vector3> qb, qn;
@@ -489,7 +516,7 @@ private:
       if (!(W > 0)) return 0.0;
       thread_local std::vector<NLPSS::Neighbor> nb;
       const double r = fallback.scale(), r2 = r * r;
-      samples->radius_search(c, r, nb);
+      work->radius_search(c, r, nb);
       double M = 0;
       for (const auto& q : nb) M += NLPSS::internal::pss_weight(q.second / r2);
       return W / (W + alpha * M);
@@ -510,7 +537,7 @@ private:
     double interpolated_height(const Vector3& c) const
     {
       thread_local std::vector<NLPSS::Neighbor> nb;
-      samples->k_nearest(c, 8, nb);
+      work->k_nearest(c, 8, nb);
       const double dk2 = nb.back().second;
       double sw = 0, sv = 0;
       for (const auto& q : nb) {
@@ -523,13 +550,14 @@ private:
 
     void estimate_noise()
     {
-      const PSS_sample_set_3& S = *samples;
+      const PSS_sample_set_3& S = *work;
       const std::size_t stride = (std::max<std::size_t>)(1, N / 4000);
       std::vector<double> res;
       double reduction = 0;
       std::size_t count = 0;
       std::vector<NLPSS::Neighbor> nb;
-      for (std::size_t i = 0; i < N; i += stride) {
+      for (std::size_t u = 0; u < N; u += stride) {
+        const std::size_t i = internal[u];  // the same samples whatever the order
         res.push_back(std::abs(fine.evaluate(S.point(i)).value));
         S.radius_search(S.point(i), fine.scale(), nb);
         double sw = 0, sw2 = 0;

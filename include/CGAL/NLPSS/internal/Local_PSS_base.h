@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace CGAL {
@@ -95,6 +96,15 @@ struct Neighbor_pool
   Vector3 center = Vector3::Zero();
   double radius = 0;
   std::vector<std::uint32_t> index;
+  // The samples of `set` within `r` of `c`; `found` gets them with their squared distances.
+  void fill(const PSS_sample_set_3& set, const Vector3& c, double r, std::vector<Neighbor>& found)
+  {
+    center = c;
+    radius = r;
+    set.radius_search(c, r, found);
+    index.resize(found.size());
+    for (std::size_t a = 0; a < found.size(); ++a) index[a] = found[a].first;
+  }
 };
 
 struct Fit_view
@@ -116,12 +126,14 @@ struct Fit_context
 {
   Fit_view previous;
   explicit Fit_context(const Fit_view& v) : previous(current_fit_view()) { current_fit_view() = v; }
-  // Leave-one-out of sample i of `set` (none for std::size_t(-1)), normals unchanged.
+  // Leave-one-out of sample i of `set` (none for std::size_t(-1)), the samples' normals, the
+  // current candidate pool kept.
   Fit_context(const PSS_sample_set_3& set, std::size_t i) : previous(current_fit_view())
   {
     Fit_view v;
     v.set = &set;
     v.left_out = std::uint32_t(i);
+    if (previous.set == &set) v.pool = previous.pool;
     current_fit_view() = v;
   }
   // The current view of `set` (left-out sample, normals) with the candidate pool `pool`.
@@ -294,6 +306,20 @@ public:
   /// less than the tolerance, default 1e-7 t; at most 30 iterations).
   PSS_projection project(const Vector3& x) const
   {
+    // One neighbour search for all iterations: the iterates stay close to x (within the noise,
+    // far less than t / 4), so a pool of the samples within 1.25 t of x holds every support
+    // (a grown support searches the kd-tree itself).
+    const PSS_sample_set_3& S = *m_samples;
+    const Fit_view& view = current_fit_view();
+    const double R = projection_pool_radius * m_t;
+    const bool pooled = view.set == &S && view.pool && view.pool->radius - (x - view.pool->center).norm() >= R;
+    thread_local Neighbor_pool pool;
+    thread_local std::vector<Neighbor> found;
+    std::optional<Fit_context> context;
+    if (!pooled) {
+      pool.fill(S, x, R, found);
+      context.emplace(S, pool);
+    }
     PSS_projection r;
     Vector3 q = x;
     unsigned flags = 0, all_flags = 0;
@@ -351,6 +377,8 @@ protected:
     if (n.norm() < 1e-6 * W) n = nb.n[nearest];
     return Algebraic_sphere::plane(q, nb.radius, c, n.normalized());
   }
+
+  static constexpr double projection_pool_radius = 1.25;  // in units of t
 
   std::shared_ptr<const PSS_sample_set_3> m_samples;
   double m_t = 0;

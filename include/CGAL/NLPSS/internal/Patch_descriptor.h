@@ -45,11 +45,7 @@ public:
     // (supports grown beyond that search the kd-tree themselves).
     thread_local Neighbor_pool pool;
     thread_local std::vector<Neighbor> found;
-    pool.center = c;
-    pool.radius = m_l * std::sqrt(0.5) + 2 * m_fine.scale();
-    m_fine.samples().radius_search(c, pool.radius, found);
-    pool.index.resize(found.size());
-    for (std::size_t a = 0; a < found.size(); ++a) pool.index[a] = found[a].first;
+    pool.fill(m_fine.samples(), c, m_l * std::sqrt(0.5) + 2 * m_fine.scale(), found);
     Fit_context pooled(m_fine.samples(), pool);
     const Algebraic_sphere* q0p = m_relative ? &q0 : nullptr;
     Vector3 u, v;
