@@ -367,7 +367,9 @@ private:
     // on noisy input; the projection converges linearly, about 25 times closer per
     // iteration): far below the noise and the detail.
     static constexpr double projection_tolerance = 1e-5;
-    static constexpr double coarse_pool_radius = 1.3;  // in units of t0
+    // The radius of the candidate pools of a sample's fits, in units of their scale: more than
+    // the projections' own pools (1.25 t), so that those are not searched again.
+    static constexpr double sample_pool_radius = 1.3;
 
     static std::vector<std::uint32_t> inverse(const std::vector<std::uint32_t>& order)
     {
@@ -404,7 +406,7 @@ private:
             // leave-one-out fit at its end (within the noise of p_i, far less than t0 / 4).
             thread_local NLPSS::internal::Neighbor_pool pool;
             thread_local std::vector<NLPSS::Neighbor> found;
-            pool.fill(coarse.samples(), S.point(i), coarse_pool_radius * coarse.scale(), found);
+            pool.fill(coarse.samples(), S.point(i), sample_pool_radius * coarse.scale(), found);
             NLPSS::internal::Fit_context pooled(coarse.samples(), pool);
             const NLPSS::PSS_projection c = coarse.project(S.point(i));
             base[i] = c.point;
@@ -453,6 +455,11 @@ private:
       const bool ok3 = NLPSS::internal::parallel_for<ConcurrencyTag>(
           N,
           [&](std::size_t i) {
+            // One search for the fallback's kernel mass at the base point and its projection.
+            thread_local NLPSS::internal::Neighbor_pool pool;
+            thread_local std::vector<NLPSS::Neighbor> found;
+            pool.fill(S, S.point(i), sample_pool_radius * fallback.scale(), found);
+            NLPSS::internal::Fit_context pooled(S, pool);
             mnl[i] = sums[i].mean();
             lambda[i] = confidence(sums[i].weight, base[i]);
             result[i] = base[i] + mnl[i] * base_n[i];  // eq. (10)
@@ -516,7 +523,7 @@ private:
       if (!(W > 0)) return 0.0;
       thread_local std::vector<NLPSS::Neighbor> nb;
       const double r = fallback.scale(), r2 = r * r;
-      work->radius_search(c, r, nb);
+      NLPSS::internal::samples_within(*work, c, r, nb);
       double M = 0;
       for (const auto& q : nb) M += NLPSS::internal::pss_weight(q.second / r2);
       return W / (W + alpha * M);

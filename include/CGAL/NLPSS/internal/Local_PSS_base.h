@@ -122,6 +122,23 @@ inline Fit_view& current_fit_view()
   return view;
 }
 
+// The samples of `set` strictly closer than r to c, from the thread's candidate pool where its
+// ball holds the query's (the kd-tree's answer, in the pool's order), else from the kd-tree.
+inline void samples_within(const PSS_sample_set_3& set, const Vector3& c, double r, std::vector<Neighbor>& out)
+{
+  const Fit_view& view = current_fit_view();
+  if (!(view.set == &set && view.pool && r <= view.pool->radius - (c - view.pool->center).norm())) {
+    set.radius_search(c, r, out);
+    return;
+  }
+  out.clear();
+  const double r2 = r * r;
+  for (const std::uint32_t j : view.pool->index) {
+    const double d2 = (set.point(j) - c).squaredNorm();
+    if (d2 < r2) out.emplace_back(j, d2);
+  }
+}
+
 struct Fit_context
 {
   Fit_view previous;
@@ -206,18 +223,7 @@ public:
     const Fit_view& view = current_fit_view().set == &S ? current_fit_view() : none;
     double r = m_t;
     nb.flags = 0;
-    // From the pool while the support ball lies inside it (the kd-tree's answer, in the pool's
-    // order), else from the kd-tree.
-    const double room = view.pool ? view.pool->radius - (q - view.pool->center).norm() : -1;
-    auto search = [&](double radius) {
-      if (radius > room) return S.radius_search(q, radius, found);
-      found.clear();
-      const double r2 = radius * radius;
-      for (const std::uint32_t j : view.pool->index) {
-        const double d2 = (S.point(j) - q).squaredNorm();
-        if (d2 < r2) found.emplace_back(j, d2);
-      }
-    };
+    auto search = [&](double radius) { samples_within(S, q, radius, found); };
     search(r);
     // The support grows only if fewer than k samples lie within t / 1.5: counting them is
     // enough (the coarse fits have hundreds of neighbours, selecting the k-th costs more).

@@ -645,6 +645,11 @@ private:
     D = (D.array() > negligible_weight).select(D.array(), 0.f).matrix();
     D.array().rowwise() *= Eigen::Map<const Eigen::ArrayXf>(factor.data(), M).transpose();
     // The exclusion balls: no weight for the samples around each query's base point.
+    // slot[t]: the candidate index of position t, or -1 (all -1 between calls).
+    thread_local std::vector<std::int32_t> slot;
+    if (slot.size() != m.N) slot.assign(m.N, -1);
+    for (const auto& r : plan.ranges)
+      for (std::uint32_t t = r.begin; t < r.end; ++t) slot[t] = std::int32_t(r.offset + (t - r.begin));
     thread_local std::vector<Neighbor> near;
     thread_local std::vector<std::vector<std::uint32_t>> excluded;
     excluded.resize(n);
@@ -655,10 +660,11 @@ private:
       for (const auto& p : near) {
         const std::uint32_t t = m_position[p.first];
         excluded[a].push_back(t);
-        auto it = std::upper_bound(plan.ranges.begin(), plan.ranges.end(), t, [](std::uint32_t u, const typename Plan::Range& r) { return u < r.begin; });
-        if (it != plan.ranges.begin() && t < (--it)->end) D(Eigen::Index(a), it->offset + (t - it->begin)) = 0;
+        if (slot[t] >= 0) D(Eigen::Index(a), slot[t]) = 0;
       }
     }
+    for (const auto& r : plan.ranges)
+      for (std::uint32_t t = r.begin; t < r.end; ++t) slot[t] = -1;
     // The nodes taken whole, for each query by its own modelled weight, minus their members in
     // its exclusion ball.
     thread_local std::vector<double> wn;
