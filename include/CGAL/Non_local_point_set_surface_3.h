@@ -505,8 +505,9 @@ private:
       } else {
         for (double t = 2; t < 23; t *= std::sqrt(2.0)) candidates.push_back(t * S.average_spacing());
       }
-      std::vector<std::size_t> queries = NLPSS::internal::query_samples(N, 4000);
-      for (std::size_t& q : queries) q = internal[q];  // the same samples whatever the order
+      // Every k-th sample in the spatial order: spread over the surface, and the same samples
+      // whatever the input's order.
+      const std::vector<std::size_t> queries = NLPSS::internal::query_samples(N, 4000);
       NLPSS::internal::Independent_normals normals;
       normals.build<ConcurrencyTag>(S, 18);
       std::vector<Vector3> qb, qn;
@@ -563,8 +564,7 @@ private:
       double reduction = 0;
       std::size_t count = 0;
       std::vector<NLPSS::Neighbor> nb;
-      for (std::size_t u = 0; u < N; u += stride) {
-        const std::size_t i = internal[u];  // the same samples whatever the order
+      for (std::size_t i = 0; i < N; i += stride) {  // in the spatial order, as select_fallback()
         res.push_back(std::abs(fine.evaluate(S.point(i)).value));
         S.radius_search(S.point(i), fine.scale(), nb);
         double sw = 0, sw2 = 0;

@@ -11,6 +11,7 @@
 #include <nlpss_test_shapes.h>
 
 #include <cstdio>
+#include <random>
 
 using namespace nlpss_test;
 using CGAL::NLPSS::Length;
@@ -174,6 +175,48 @@ TEST(NLPSS, InvariantUnderSimilarityAndDescriptorsOfRotatedCopyMatch)
               desc_err, desc_scale, pos_err);
   EXPECT_LT(desc_err, 1e-4 * desc_scale);
   EXPECT_LT(pos_err, 1e-4);
+}
+
+// The construction runs over a spatially ordered copy of the samples: the order of the input
+// must not matter, and every per-sample result must come back to the user's index.
+TEST(NLPSS, InputOrderDoesNotMatter)
+{
+  const Mesh mesh = make_shape("dimpled_sphere");
+  const Point_list pts = sample(mesh, 8000, 0.004 * bbox_diagonal(mesh), 9);
+  std::vector<std::size_t> perm(pts.size());
+  for (std::size_t i = 0; i < perm.size(); ++i) perm[i] = i;
+  std::mt19937 rng(3);
+  std::shuffle(perm.begin(), perm.end(), rng);
+  Point_list shuffled;
+  for (std::size_t i : perm) shuffled.push_back(pts[i]);
+  NLPSS a(make_samples(pts), Parameters());
+  NLPSS b(make_samples(shuffled), Parameters());
+  const auto sa = CGAL::PSS_sample_set_3::spatially_ordered(a.samples());
+  ASSERT_EQ(sa->size(), pts.size());
+  EXPECT_EQ(sa->average_spacing(), a.samples().average_spacing());
+  for (std::size_t k = 0; k < sa->size(); k += 97) EXPECT_EQ(sa->point(k), a.samples().point(a.samples().spatial_order()[k]));
+  double pos = 0, disp = 0, conf = 0;
+  for (std::size_t j = 0; j < perm.size(); ++j) {
+    const std::size_t i = perm[j];  // b's sample j is a's sample i
+    EXPECT_EQ(b.samples().point(j), a.samples().point(i));
+    pos = (std::max)(pos, (a.project_sample(i).point - b.project_sample(j).point).norm());
+    disp = (std::max)(disp, std::abs(a.non_local_displacement(i) - b.non_local_displacement(j)));
+    conf = (std::max)(conf, std::abs(a.confidence(i) - b.confidence(j)));
+  }
+  const double s = a.samples().average_spacing();
+  std::printf("shuffled input: max position difference %.3g s, m_NL %.3g s, lambda %.3g\n", pos / s, disp / s, conf);
+  EXPECT_LT(pos, 1e-9 * s);
+  EXPECT_LT(disp, 1e-9 * s);
+  EXPECT_LT(conf, 1e-9);
+  // The per-sample accessors read the user's sample: its base point is its coarse projection.
+  for (std::size_t i = 0; i < pts.size(); i += 211) {
+    const Vector3 c = a.coarse_surface().project(a.samples().point(i)).point;
+    EXPECT_LT((c - a.base_point(i)).norm(), 1e-3 * s);
+    EXPECT_NEAR(a.displacement(i), (a.samples().point(i) - a.base_point(i)).dot(a.base_normal(i)), 1e-9 * s);
+  }
+  const std::vector<double> w = a.weights_of_sample(5);
+  ASSERT_EQ(w.size(), pts.size());
+  EXPECT_EQ(w[5], 0.0);  // the sample itself is in its exclusion ball
 }
 
 TEST(NLPSS, ProjectionIsIdempotentAndMatchesSamplePath)

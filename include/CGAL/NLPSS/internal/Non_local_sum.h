@@ -308,6 +308,10 @@ private:
 // than the exact sum: its mean averages tens of thousands of samples, and a sample of a few
 // thousand adds noise. The exclusion ball holds exactly; the query is compared with both
 // rotations. The cost of a query is bounded independently of the number of samples.
+// The construction runs the samples' own queries by leaves: one plan for the block (from its
+// Gaussian), the distances of all its queries to the plan's candidates one matrix product, so
+// that each candidate row is read once per block (at 413k samples the rows do not fit in the
+// caches; one query at a time, stage one took 285 s, by blocks 37 s).
 class Clustered_sum : public Non_local_sum
 {
 public:
