@@ -505,9 +505,7 @@ private:
       } else {
         for (double t = 2; t < 23; t *= std::sqrt(2.0)) candidates.push_back(t * S.average_spacing());
       }
-      // Every k-th sample in the spatial order: spread over the surface, and the same samples
-      // whatever the input's order.
-      const std::vector<std::size_t> queries = NLPSS::internal::query_samples(N, 4000);
+      const std::vector<std::size_t> queries = spread_samples(4000);
       NLPSS::internal::Independent_normals normals;
       normals.build<ConcurrencyTag>(S, 18);
       std::vector<Vector3> qb, qn;
@@ -559,12 +557,11 @@ private:
     void estimate_noise()
     {
       const PSS_sample_set_3& S = *work;
-      const std::size_t stride = (std::max<std::size_t>)(1, N / 4000);
       std::vector<double> res;
       double reduction = 0;
       std::size_t count = 0;
       std::vector<NLPSS::Neighbor> nb;
-      for (std::size_t i = 0; i < N; i += stride) {  // in the spatial order, as select_fallback()
+      for (const std::size_t i : spread_samples(4000)) {
         res.push_back(std::abs(fine.evaluate(S.point(i)).value));
         S.radius_search(S.point(i), fine.scale(), nb);
         double sw = 0, sw2 = 0;
@@ -577,6 +574,19 @@ private:
       std::nth_element(res.begin(), res.begin() + res.size() / 2, res.end());
       sigma_sample = 1.4826 * res[res.size() / 2];
       sigma_patch = sigma_sample * (count ? reduction / count : 1.0);
+    }
+
+    // About `count` samples, every k-th by distance to the centroid: spread over the surface,
+    // and the same samples for a rotated, scaled, translated or reordered copy of the input.
+    std::vector<std::size_t> spread_samples(std::size_t count) const
+    {
+      const PSS_sample_set_3& S = *work;
+      std::vector<std::pair<double, std::uint32_t>> key(N);
+      for (std::size_t i = 0; i < N; ++i) key[i] = {(S.point(i) - S.centroid()).squaredNorm(), std::uint32_t(i)};
+      std::sort(key.begin(), key.end());
+      std::vector<std::size_t> r;
+      for (const std::size_t k : NLPSS::internal::query_samples(N, count)) r.push_back(key[k].second);
+      return r;
     }
 
     // The descriptor of sample i, contiguous.

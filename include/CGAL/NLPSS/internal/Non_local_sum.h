@@ -339,9 +339,19 @@ public:
     m_leaf_begin.push_back(std::uint32_t(N));
     // Members in a deterministic random order within every leaf, so that the first members of
     // a leaf are a random sample of it (and contiguous in memory).
+    // The leaves' members are first sorted by their descriptors, so that the sums do not depend
+    // on the order of the samples.
     std::mt19937 rng(12345);
-    for (std::size_t l = 0; l + 1 < m_leaf_begin.size(); ++l)
-      std::shuffle(m_order.begin() + m_leaf_begin[l], m_order.begin() + m_leaf_begin[l + 1], rng);
+    for (std::size_t l = 0; l + 1 < m_leaf_begin.size(); ++l) {
+      const auto b = m_order.begin() + m_leaf_begin[l], e = m_order.begin() + m_leaf_begin[l + 1];
+      std::sort(b, e, [&](std::uint32_t u, std::uint32_t v) {
+        const float* yu = &Y[std::size_t(u) * P];
+        const float* yv = &Y[std::size_t(v) * P];
+        const bool before = std::lexicographical_compare(yu, yu + P, yv, yv + P);
+        return before || (!std::lexicographical_compare(yv, yv + P, yu, yu + P) && u < v);
+      });
+      std::shuffle(b, e, rng);
+    }
     m_rows.assign(N * m_PP, 0.f);
     m_position.resize(N);
     for (std::size_t t = 0; t < N; ++t) {
@@ -453,6 +463,7 @@ private:
     } else {
       nd.first_leaf = std::uint32_t(m_leaf_begin.size());
       m_leaf_begin.push_back(std::uint32_t(b));
+      m_leaf_node.push_back(std::uint32_t(id));
       nd.last_leaf = nd.first_leaf + 1;
     }
     m_nodes[id] = nd;
@@ -597,8 +608,8 @@ private:
     for (auto& r : plan.ranges) { r.offset = plan.candidates; plan.candidates += r.end - r.begin; }
   }
 
-  // The queries Y (n rows of m_PP floats in the principal axes) at base points c, planned as
-  // block `block` (one query: its own Gaussian; several: the mean and variance of the rows).
+  // The queries Y (n rows of m_PP floats in the principal axes) at base points c, with the
+  // plan of leaf `block`.
   // Writes their sums to sums[a], or their mean descriptors (original axes) to
   // out[k * stride + a] (out[k * stride + rows[a]] if rows is given).
   void run(const float* Y, std::size_t n, const Vector3* c, std::size_t block, Weighted_sum* sums, float* out,
@@ -608,18 +619,22 @@ private:
     using Matrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
     const Eigen::Map<const Matrix> Q(Y, Eigen::Index(n), PP);
     thread_local Matrix Qr, C, D, Dr;
-    thread_local Eigen::VectorXf mean, var;
+    thread_local Eigen::VectorXf mean, mean_r;
     thread_local Plan plan;
-    mean = Q.colwise().mean().transpose();
     if (m.rotations) {  // the reversed grids, in the principal axes
       Qr.resize(Eigen::Index(n), PP);
       Qr.setZero();
       Qr.leftCols(P) = (Q.leftCols(P) * m_R.transpose()).rowwise().reverse() * m_R;
     }
-    thread_local Eigen::VectorXf mean_r;
-    if (m.rotations) mean_r = Qr.colwise().mean().transpose();
-    if (n > 1) var = (Q.rowwise() - mean.transpose()).colwise().squaredNorm().transpose() / float(n);
-    make_plan(mean.data(), m.rotations ? mean_r.data() : nullptr, n > 1 ? var.data() : nullptr, splitmix64(block), plan);
+    // The plan of the leaf, from its Gaussian (its members' mean and variance): the same for a
+    // sample's query in its block and alone (an evaluation at the sample).
+    const std::size_t leaf = m_leaf_node[block];
+    mean = Eigen::Map<const Eigen::VectorXf>(&m_mu[leaf * PP], PP);
+    if (m.rotations) {
+      mean_r.setZero(PP);
+      mean_r.head(P) = m_R.transpose() * (m_R * mean.head(P)).reverse();
+    }
+    make_plan(mean.data(), m.rotations ? mean_r.data() : nullptr, &m_s2[leaf * PP], splitmix64(block), plan);
     // The candidates' rows, centred on the queries' mean (less cancellation in the distances).
     const Eigen::Index M = plan.candidates;
     C.resize(M, PP);
@@ -739,6 +754,7 @@ private:
   std::vector<std::uint32_t> m_order;   // the samples in tree order
   std::vector<float> m_rows;            // the rotated descriptors in tree order, row-major, padded
   std::vector<std::uint32_t> m_leaf_begin;  // the first position of every leaf, and N
+  std::vector<std::uint32_t> m_leaf_node;   // the node of every leaf
   std::vector<Node> m_nodes;
   std::vector<float> m_mu, m_a, m_s2;   // per node: mean, 1 / (H + 2 s_k^2), s_k^2 (padded, 0)
   std::vector<double> m_value_sum;      // per node: the sum of its members' values
