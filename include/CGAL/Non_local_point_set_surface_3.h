@@ -195,7 +195,7 @@ public:
       }
       m->final_descriptor(d.data(), c.point, q.data());
     }
-    const NLPSS::Weighted_sum sum = m->final_sum(q.data(), c.point);
+    const NLPSS::Weighted_sum sum = m->final_sum(q.data(), c.point, nn.second == 0 ? std::size_t(nn.first) : NLPSS::internal::Non_local_sum::no_sample);
     e.displacement = sum.mean();
     e.confidence = m->confidence(sum.weight, c.point);
     e.value = e.coarse_value - e.displacement;  // eq. (11)
@@ -489,9 +489,10 @@ private:
       else std::copy(q, q + P, out);
     }
     // The sums of eq. (5) for the final descriptor q at base point c.
-    NLPSS::Weighted_sum final_sum(const float* q, const Vector3& c) const
+    NLPSS::Weighted_sum final_sum(const float* q, const Vector3& c,
+                                  std::size_t sample = NLPSS::internal::Non_local_sum::no_sample) const
     {
-      return (prm.two_stage ? stage2 : stage1)->sum(q, c);
+      return (prm.two_stage ? stage2 : stage1)->sum(q, c, sample);
     }
 
     // The fallback's scale: given, or chosen by cross-validation among 2 to 22.6 average

@@ -87,10 +87,12 @@ class Non_local_sum
 public:
   explicit Non_local_sum(const Sum_data& d) : m(d) {}
   virtual ~Non_local_sum() = default;
-  // The sums of values[j] with weights exp(-||q - D_j||^2 / P * inv_h2) (eq. 8-9).
-  virtual Weighted_sum sum(const float* q, const Vector3& c) const = 0;
+  // The sums of values[j] with weights exp(-||q - D_j||^2 / P * inv_h2) (eq. 8-9). `sample`:
+  // the sample whose own query this is (its result is then the construction's), or none.
+  virtual Weighted_sum sum(const float* q, const Vector3& c, std::size_t sample = no_sample) const = 0;
   // The weighted mean of the descriptors, written to out (q itself where no weight).
-  virtual void mean_descriptor(const float* q, const Vector3& c, float* out) const = 0;
+  virtual void mean_descriptor(const float* q, const Vector3& c, float* out, std::size_t sample = no_sample) const = 0;
+  static constexpr std::size_t no_sample = std::size_t(-1);
 
   // The queries of the construction: every sample by its own descriptor D_i at its base point
   // centres[i], run in blocks (by default one sample each; a sum may group samples of similar
@@ -127,7 +129,7 @@ class Exact_sum : public Non_local_sum
 public:
   explicit Exact_sum(const Sum_data& d) : Non_local_sum(d) {}
 
-  Weighted_sum sum(const float* q, const Vector3& c) const override
+  Weighted_sum sum(const float* q, const Vector3& c, std::size_t = no_sample) const override
   {
     thread_local std::vector<double> w;
     weights(q, c, w);
@@ -136,7 +138,7 @@ public:
     return s;
   }
 
-  void mean_descriptor(const float* q, const Vector3& c, float* out) const override
+  void mean_descriptor(const float* q, const Vector3& c, float* out, std::size_t = no_sample) const override
   {
     thread_local std::vector<double> w;
     weights(q, c, w);
@@ -208,7 +210,7 @@ public:
     m_index.build(*m.descriptors, m.N, m.P, prm.index_dimension);
   }
 
-  Weighted_sum sum(const float* q, const Vector3& c) const override
+  Weighted_sum sum(const float* q, const Vector3& c, std::size_t = no_sample) const override
   {
     thread_local std::vector<std::uint32_t> cand;
     thread_local std::vector<double> ws;
@@ -218,7 +220,7 @@ public:
     return s;
   }
 
-  void mean_descriptor(const float* q, const Vector3& c, float* out) const override
+  void mean_descriptor(const float* q, const Vector3& c, float* out, std::size_t = no_sample) const override
   {
     thread_local std::vector<std::uint32_t> cand;
     thread_local std::vector<double> ws, acc;
@@ -364,18 +366,18 @@ public:
         for (std::uint32_t t = m_nodes[id].begin; t < m_nodes[id].end; ++t) m_value_sum[id] += m.values[m_order[t]];
   }
 
-  Weighted_sum sum(const float* q, const Vector3& c) const override
+  Weighted_sum sum(const float* q, const Vector3& c, std::size_t sample = no_sample) const override
   {
     Weighted_sum s;
     const float* y = rotated_query(q);
-    run(y, 1, &c, leaf_of(c), &s, nullptr, 0);
+    run(y, 1, &c, leaf_of(c, sample), &s, nullptr, 0);
     return s;
   }
 
-  void mean_descriptor(const float* q, const Vector3& c, float* out) const override
+  void mean_descriptor(const float* q, const Vector3& c, float* out, std::size_t sample = no_sample) const override
   {
     const float* y = rotated_query(q);
-    run(y, 1, &c, leaf_of(c), nullptr, out, 1);
+    run(y, 1, &c, leaf_of(c, sample), nullptr, out, 1);
   }
 
   // The blocks are the leaves: up to leaf_size samples of similar descriptors, one plan.
@@ -478,10 +480,11 @@ private:
     y.head(m.P) = m_R.transpose() * Eigen::Map<const Eigen::VectorXf>(q, m.P);
     return y.data();
   }
-  // The leaf of the sample nearest to c: the block whose plan a single query at c shares.
-  std::size_t leaf_of(const Vector3& c) const
+  // The leaf of `sample`, or of the sample nearest to c: the block whose plan a single query
+  // at c shares.
+  std::size_t leaf_of(const Vector3& c, std::size_t sample) const
   {
-    const std::uint32_t t = m_position[m.samples->nearest(c).first];
+    const std::uint32_t t = m_position[sample != no_sample ? sample : std::size_t(m.samples->nearest(c).first)];
     return std::size_t(std::upper_bound(m_leaf_begin.begin(), m_leaf_begin.end(), t) - m_leaf_begin.begin()) - 1;
   }
   void block_centres(std::size_t b, const Vector3* centres, std::vector<Vector3>& c) const
