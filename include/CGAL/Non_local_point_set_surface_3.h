@@ -363,10 +363,12 @@ private:
       exclusion = p.exclusion_radius ? p.exclusion_radius->resolve(sp) : fine.scale() + patches.side() / std::sqrt(2.0);
       coarse.set_projection_tolerance(projection_tolerance * coarse.scale());
     }
-    // Pi^t0 and the fallback's projections to 1e-5 of their scale (4 iterations instead of 6
-    // on noisy input; the projection converges linearly, about 25 times closer per
-    // iteration): far below the noise and the detail.
-    static constexpr double projection_tolerance = 1e-5;
+    // Pi^t0 and the fallback's projections stop once an iteration moves less than 1e-3 of
+    // their scale. Measured at 413k noisy samples (t0 = 15 s): 3.5 iterations instead of 5.7
+    // for 1e-5, the base point within 1.0e-5 (RMS along the normal) of the converged one
+    // (the result's RMS error is 1.1e-3: 0.005 % more in quadrature); the coarse stage
+    // 61 -> 41 s.
+    static constexpr double projection_tolerance = 1e-3;
     // The radius of the candidate pools of a sample's fits, in units of their scale: more than
     // the projections' own pools (1.25 t), so that those are not searched again.
     static constexpr double sample_pool_radius = 1.3;
@@ -555,26 +557,32 @@ private:
       return sw > 0 ? sv / sw : height[nb.front().first];  // all 8 equidistant: the nearest
     }
 
+    // The MAD of the samples' residuals to S_t1 on up to 50000 samples: on 4000 the
+    // estimate's own spread moved h, and the RMS of the result on the dimpled sphere at 50k by
+    // 1 %, with the choice of the samples.
     void estimate_noise()
     {
       const PSS_sample_set_3& S = *work;
-      std::vector<double> res;
-      double reduction = 0;
-      std::size_t count = 0;
-      std::vector<NLPSS::Neighbor> nb;
-      for (const std::size_t i : spread_samples(4000)) {
-        res.push_back(std::abs(fine.evaluate(S.point(i)).value));
-        S.radius_search(S.point(i), fine.scale(), nb);
+      const std::vector<std::size_t> at = spread_samples(50000);
+      std::vector<double> res(at.size()), reduction(at.size(), -1);
+      NLPSS::internal::parallel_for<ConcurrencyTag>(at.size(), [&](std::size_t k) {
+        const std::size_t i = at[k];
+        res[k] = std::abs(fine.evaluate(S.point(i)).value);
+        thread_local std::vector<NLPSS::Neighbor> nb;
+        NLPSS::internal::samples_within(S, S.point(i), fine.scale(), nb);
         double sw = 0, sw2 = 0;
         for (const auto& q : nb) {
           const double w = NLPSS::internal::pss_weight(q.second / (fine.scale() * fine.scale()));
           sw += w; sw2 += w * w;
         }
-        if (sw > 0) { reduction += std::sqrt(sw2) / sw; ++count; }
-      }
+        if (sw > 0) reduction[k] = std::sqrt(sw2) / sw;
+      });
+      double r = 0;
+      std::size_t count = 0;
+      for (const double x : reduction) if (x >= 0) { r += x; ++count; }
       std::nth_element(res.begin(), res.begin() + res.size() / 2, res.end());
       sigma_sample = 1.4826 * res[res.size() / 2];
-      sigma_patch = sigma_sample * (count ? reduction / count : 1.0);
+      sigma_patch = sigma_sample * (count ? r / count : 1.0);
     }
 
     // About `count` samples, every k-th by distance to the centroid: spread over the surface,

@@ -96,14 +96,39 @@ struct Neighbor_pool
   Vector3 center = Vector3::Zero();
   double radius = 0;
   std::vector<std::uint32_t> index;
+  std::vector<double> x, y, z;  // their positions, contiguous: the scans vectorise
   // The samples of `set` within `r` of `c`; `found` gets them with their squared distances.
   void fill(const PSS_sample_set_3& set, const Vector3& c, double r, std::vector<Neighbor>& found)
   {
     center = c;
     radius = r;
     set.radius_search(c, r, found);
-    index.resize(found.size());
-    for (std::size_t a = 0; a < found.size(); ++a) index[a] = found[a].first;
+    const std::size_t n = found.size();
+    index.resize(n); x.resize(n); y.resize(n); z.resize(n);
+    for (std::size_t a = 0; a < n; ++a) {
+      index[a] = found[a].first;
+      const Vector3& p = set.point(found[a].first);
+      x[a] = p.x(); y[a] = p.y(); z[a] = p.z();
+    }
+  }
+  // The pool's samples strictly closer than r to c, in the pool's order.
+  void within(const Vector3& c, double r, std::vector<Neighbor>& out) const
+  {
+    const std::size_t n = index.size();
+    thread_local std::vector<double> d2;
+    d2.resize(n);
+    const double cx = c.x(), cy = c.y(), cz = c.z(), r2 = r * r;
+    for (std::size_t a = 0; a < n; ++a) {
+      const double dx = x[a] - cx, dy = y[a] - cy, dz = z[a] - cz;
+      d2[a] = dx * dx + dy * dy + dz * dz;
+    }
+    out.resize(n);
+    std::size_t k = 0;
+    for (std::size_t a = 0; a < n; ++a) {  // branch-free compaction
+      out[k] = Neighbor(index[a], d2[a]);
+      k += d2[a] < r2;
+    }
+    out.resize(k);
   }
 };
 
@@ -131,12 +156,7 @@ inline void samples_within(const PSS_sample_set_3& set, const Vector3& c, double
     set.radius_search(c, r, out);
     return;
   }
-  out.clear();
-  const double r2 = r * r;
-  for (const std::uint32_t j : view.pool->index) {
-    const double d2 = (set.point(j) - c).squaredNorm();
-    if (d2 < r2) out.emplace_back(j, d2);
-  }
+  view.pool->within(c, r, out);
 }
 
 struct Fit_context

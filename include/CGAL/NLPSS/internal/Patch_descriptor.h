@@ -41,11 +41,12 @@ public:
     Algebraic_sphere q0;
     unsigned fl = 0;
     if (m_relative) q0 = m_coarse.primitive(c, fl);
-    // One neighbour search for the patch's fine fits: the grid's half-diagonal plus twice t1
-    // (supports grown beyond that search the kd-tree themselves).
+    // One neighbour search for the patch's fine fits: the grid's half-diagonal plus t1 holds
+    // every support of t1 centred on the grid (1e-6 more for the rounding of the grid
+    // points); supports grown beyond t1 search the kd-tree themselves.
     thread_local Neighbor_pool pool;
     thread_local std::vector<Neighbor> found;
-    pool.fill(m_fine.samples(), c, m_l * std::sqrt(0.5) + 2 * m_fine.scale(), found);
+    pool.fill(m_fine.samples(), c, (m_l * std::sqrt(0.5) + m_fine.scale()) * (1 + 1e-6), found);
     Fit_context pooled(m_fine.samples(), pool);
     const Algebraic_sphere* q0p = m_relative ? &q0 : nullptr;
     Vector3 u, v;
