@@ -260,8 +260,9 @@ public:
   void radius_search(const Vector3& q, double radius, std::vector<Neighbor>& out) const
   {
     out.clear();
-    nanoflann::RadiusResultSet<double, std::uint32_t> result(radius * radius, out);
+    Radius_result result{radius * radius, out};
     m_tree->findNeighbors(result, q.data(), nanoflann::SearchParams(32, 0, false));
+    out.resize(result.n);
   }
 
   /// The `k` nearest samples of `q` (fewer if the set is smaller), sorted by distance.
@@ -289,6 +290,26 @@ public:
   }
 
 private:
+  // nanoflann's radius result set, but appending without a call per result (its push_back is
+  // not inlined into the recursive search: 6 % of an NLPSS construction).
+  struct Radius_result
+  {
+    double r2;
+    std::vector<Neighbor>& out;
+    std::size_t n = 0;
+    void init() {}
+    std::size_t size() const { return n; }
+    bool full() const { return true; }
+    double worstDist() const { return r2; }
+    bool addPoint(double d2, std::uint32_t i)
+    {
+      if (d2 < r2) {
+        if (n == out.size()) out.resize(n + n / 2 + 64);
+        out[n++] = Neighbor(i, d2);
+      }
+      return true;
+    }
+  };
   struct Spatial_copy {};
   PSS_sample_set_3(const PSS_sample_set_3& S, Spatial_copy)
     : m_reoriented(S.m_reoriented), m_min(S.m_min), m_max(S.m_max), m_centroid(S.m_centroid), m_spacing(S.m_spacing)
@@ -310,7 +331,10 @@ private:
   void build_tree()
   {
     m_adaptor.pts = &m_points;
-    m_tree.reset(new Tree(3, m_adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10)));
+    // Leaves of 32 and Radius_result: the searches of thousands of samples (the fits'
+    // candidate pools) 1.46 times as fast as with leaves of 10 and nanoflann's result set, the
+    // 19 nearest 1.24 times (413k samples).
+    m_tree.reset(new Tree(3, m_adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(32)));
     m_tree->buildIndex();
   }
 

@@ -366,11 +366,8 @@ TEST(NLPSS, PooledNeighbourSearchGivesTheKdTreeFits)
   const CGAL::APSS_surface_3<K> fine(samples, Length::spacings(3));
   const double s = samples->average_spacing();
   CGAL::NLPSS::internal::Neighbor_pool pool;
-  pool.center = samples->point(100);
-  pool.radius = 8 * s;
   std::vector<CGAL::NLPSS::Neighbor> found;
-  samples->radius_search(pool.center, pool.radius, found);
-  for (const auto& f : found) pool.index.push_back(f.first);
+  pool.fill(*samples, samples->point(100), 8 * s, found);
   int pooled = 0;
   for (int k = 0; k < 200; ++k) {
     const Vector3 x = pool.center + s * Vector3(std::sin(1.3 * k), std::cos(0.7 * k), std::sin(0.3 * k + 1)) * (0.05 * (k % 60));
