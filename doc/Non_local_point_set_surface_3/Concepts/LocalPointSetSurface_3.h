@@ -44,8 +44,9 @@ public:
   LocalPointSetSurface_3 at_scale(CGAL::NLPSS::Length t) const;
   /// f(x) and the unit primitive normal at x.
   CGAL::NLPSS::PSS_evaluation evaluate(const CGAL::NLPSS::Vector3& x) const;
-  /// the MLS projection of x, with its normal, iteration count and flags.
-  CGAL::NLPSS::PSS_projection project(const CGAL::NLPSS::Vector3& x) const;
+  /// the MLS projection of x, with its normal, iteration count and flags; its iterations
+  /// start at `*start` if given (a point near the surface close to x), else at x.
+  CGAL::NLPSS::PSS_projection project(const CGAL::NLPSS::Vector3& x, const CGAL::NLPSS::Vector3* start = nullptr) const;
   /// the local primitive fitted at q (used for patches relative to the coarse surface and
   /// by the cross-validation of `CGAL::NLPSS::Scale_selection`).
   CGAL::NLPSS::internal::Algebraic_sphere primitive(const CGAL::NLPSS::Vector3& q, unsigned& flags) const;

@@ -329,8 +329,9 @@ public:
 
   /// Projection of x onto the surface: the almost-orthogonal MLS projection (x is
   /// projected onto the primitive fitted at the current iterate until the iterate moves
-  /// less than the tolerance, default 1e-7 t; at most 30 iterations).
-  PSS_projection project(const Vector3& x) const
+  /// less than the tolerance, default 1e-7 t; at most 30 iterations). The iterations start at
+  /// x, or at `*start` if given (a point close to the surface near x: fewer iterations).
+  PSS_projection project(const Vector3& x, const Vector3* start = nullptr) const
   {
     // One neighbour search for all iterations: the iterates stay close to x (within the noise,
     // far less than t / 4), so a pool of the samples within 1.25 t of x holds every support
@@ -347,7 +348,7 @@ public:
       context.emplace(S, pool);
     }
     PSS_projection r;
-    Vector3 q = x;
+    Vector3 q = start ? *start : x;
     unsigned flags = 0, all_flags = 0;
     Algebraic_sphere s;
     r.flags = NOT_CONVERGED;

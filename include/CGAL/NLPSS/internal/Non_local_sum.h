@@ -17,6 +17,7 @@
 #include <CGAL/NLPSS/parameters.h>
 #include <CGAL/NLPSS/internal/Descriptor_index.h>
 #include <CGAL/NLPSS/internal/Descriptor_space.h>
+#include <CGAL/NLPSS/internal/Fixed_radius_grid.h>
 #include <CGAL/PSS_sample_set_3.h>
 
 #include <Eigen/Core>
@@ -360,10 +361,17 @@ public:
       std::copy_n(&Y[std::size_t(m_order[t]) * P], P, &m_rows[t * m_PP]);
       m_position[m_order[t]] = std::uint32_t(t);
     }
+    if (m.exclusion > 0) m_exclusion_grid = Fixed_radius_grid(*m.samples, m.exclusion);
+    m_leaf_of.resize(N);
+    for (std::size_t l = 0; l + 1 < m_leaf_begin.size(); ++l)
+      for (std::uint32_t t = m_leaf_begin[l]; t < m_leaf_begin[l + 1]; ++t) m_leaf_of[m_order[t]] = std::uint32_t(l);
     m_value_sum.assign(m_nodes.size(), 0.0);
-    if (m.values)
+    if (m.values) {
+      m_tree_values.resize(N);
+      for (std::size_t t = 0; t < N; ++t) m_tree_values[t] = m.values[m_order[t]];
       for (std::size_t id = 0; id < m_nodes.size(); ++id)
-        for (std::uint32_t t = m_nodes[id].begin; t < m_nodes[id].end; ++t) m_value_sum[id] += m.values[m_order[t]];
+        for (std::uint32_t t = m_nodes[id].begin; t < m_nodes[id].end; ++t) m_value_sum[id] += m_tree_values[t];
+    }
   }
 
   Weighted_sum sum(const float* q, const Vector3& c, std::size_t sample = no_sample) const override
@@ -650,7 +658,7 @@ private:
         const Eigen::Index j = r.offset + (t - r.begin);
         C.row(j) = Eigen::Map<const Eigen::RowVectorXf>(&m_rows[std::size_t(t) * PP], PP) - mean.transpose();
         factor[j] = r.factor;
-        if (sums) value[j] = m.values[m_order[t]];
+        if (sums) value[j] = m_tree_values[t];
       }
     // ||q - y||^2 = |q|^2 + |y|^2 - 2 q.y as a matrix product: each row read once per block.
     const Eigen::VectorXf cn = C.rowwise().squaredNorm();
@@ -666,27 +674,40 @@ private:
     D = (-(D.array().max(0.f) * scale)).exp().matrix();  // eq. (9)
     D = (D.array() > negligible_weight).select(D.array(), 0.f).matrix();
     D.array().rowwise() *= Eigen::Map<const Eigen::ArrayXf>(factor.data(), M).transpose();
-    // The exclusion balls: no weight for the samples around each query's base point.
-    // slot[t]: the candidate index of position t, or -1 (all -1 between calls).
-    thread_local std::vector<std::int32_t> slot;
+    // The exclusion balls: no weight for the samples around each query's base point. Of the
+    // hundreds of samples in a ball, most are in leaves the plan does not visit: the state of
+    // every leaf (-1 not visited, -2 holding candidates, h >= 0 in the whole node plan.whole[h])
+    // sorts them with one look-up in a small array. slot[t]: the candidate index of position t,
+    // or -1. Both are all -1 between calls.
+    thread_local std::vector<std::int32_t> slot, leaf_state;
     if (slot.size() != m.N) slot.assign(m.N, -1);
-    for (const auto& r : plan.ranges)
-      for (std::uint32_t t = r.begin; t < r.end; ++t) slot[t] = std::int32_t(r.offset + (t - r.begin));
-    thread_local std::vector<Neighbor> near;
-    thread_local std::vector<std::vector<std::uint32_t>> excluded;
+    if (leaf_state.size() != m_leaf_node.size()) leaf_state.assign(m_leaf_node.size(), -1);
+    auto mark = [&](bool set) {
+      for (std::size_t h = 0; h < plan.whole.size(); ++h) {
+        const Node& nd = m_nodes[plan.whole[h]];
+        std::fill(leaf_state.begin() + nd.first_leaf, leaf_state.begin() + nd.last_leaf, set ? std::int32_t(h) : -1);
+      }
+      for (const auto& r : plan.ranges) {
+        leaf_state[m_leaf_of[m_order[r.begin]]] = set ? -2 : -1;
+        for (std::uint32_t t = r.begin; t < r.end; ++t) slot[t] = set ? std::int32_t(r.offset + (t - r.begin)) : -1;
+      }
+    };
+    mark(true);
+    // Per query: the positions in its ball that lie in whole nodes, with the node's index.
+    thread_local std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> excluded;
     excluded.resize(n);
     for (std::size_t a = 0; a < n; ++a) {
       excluded[a].clear();
       if (!(m.exclusion > 0)) continue;
-      m.samples->radius_search(c[a], m.exclusion, near);
-      for (const auto& p : near) {
-        const std::uint32_t t = m_position[p.first];
-        excluded[a].push_back(t);
-        if (slot[t] >= 0) D(Eigen::Index(a), slot[t]) = 0;
-      }
+      m_exclusion_grid.for_each_within(c[a], [&](std::uint32_t j) {
+        const std::int32_t state = leaf_state[m_leaf_of[j]];
+        if (state == -1) return;
+        const std::uint32_t t = m_position[j];
+        if (state >= 0) excluded[a].emplace_back(t, std::uint32_t(state));
+        else if (slot[t] >= 0) D(Eigen::Index(a), slot[t]) = 0;
+      });
     }
-    for (const auto& r : plan.ranges)
-      for (std::uint32_t t = r.begin; t < r.end; ++t) slot[t] = -1;
+    mark(false);
     // The nodes taken whole, for each query by its own modelled weight, minus their members in
     // its exclusion ball.
     thread_local std::vector<double> wn;
@@ -701,25 +722,20 @@ private:
         wn.push_back(ex < 40 ? std::exp(-ex) : 0.0);
       }
     };
-    // The whole node holding position t (index into plan.whole), or -1.
-    auto whole_of = [&](std::uint32_t t) {
-      auto it = std::upper_bound(plan.whole.begin(), plan.whole.end(), t, [&](std::uint32_t u, std::uint32_t id) { return u < m_nodes[id].begin; });
-      if (it == plan.whole.begin() || t >= m_nodes[*(it - 1)].end) return std::ptrdiff_t(-1);
-      return std::ptrdiff_t(it - 1 - plan.whole.begin());
-    };
     if (sums) {
+      // Branch-free, vectorised reductions in double (a test for w > 0 per candidate cost as
+      // much as the distances).
+      thread_local Eigen::ArrayXd wd;
+      const Eigen::Map<const Eigen::ArrayXd> v(value.data(), M);
       for (std::size_t a = 0; a < n; ++a) {
+        wd = D.row(Eigen::Index(a)).transpose().array().cast<double>();
         Weighted_sum s;
-        for (Eigen::Index j = 0; j < M; ++j) {
-          const double w = D(Eigen::Index(a), j);
-          if (w > 0) s.add(w, value[j]);
-        }
+        s.weight = wd.sum();
+        s.weighted = (wd * v).sum();
+        s.weight2 = wd.square().sum();
         whole_weights(a);
         for (std::size_t h = 0; h < plan.whole.size(); ++h) s.add_group(wn[h], m_nodes[plan.whole[h]].size(), m_value_sum[plan.whole[h]]);
-        for (const std::uint32_t t : excluded[a]) {
-          const std::ptrdiff_t h = whole_of(t);
-          if (h >= 0) s.add(-wn[std::size_t(h)], m.values[m_order[t]]);
-        }
+        for (const auto& [t, h] : excluded[a]) s.add(-wn[h], m_tree_values[t]);
         sums[a] = s;
       }
       return;
@@ -734,11 +750,9 @@ private:
         sw[Eigen::Index(a)] += w;
         accd += w * Eigen::Map<const Eigen::VectorXf>(&m_mu[std::size_t(plan.whole[h]) * PP], PP).cast<double>();
       }
-      for (const std::uint32_t t : excluded[a]) {
-        const std::ptrdiff_t h = whole_of(t);
-        if (h < 0) continue;
-        sw[Eigen::Index(a)] -= wn[std::size_t(h)];
-        accd -= wn[std::size_t(h)] * Eigen::Map<const Eigen::VectorXf>(&m_rows[std::size_t(t) * PP], PP).cast<double>();
+      for (const auto& [t, h] : excluded[a]) {
+        sw[Eigen::Index(a)] -= wn[h];
+        accd -= wn[h] * Eigen::Map<const Eigen::VectorXf>(&m_rows[std::size_t(t) * PP], PP).cast<double>();
       }
       const std::size_t col = rows ? rows[a] : a;
       Eigen::VectorXf o(P);
@@ -762,6 +776,9 @@ private:
   std::vector<float> m_mu, m_a, m_s2;   // per node: mean, 1 / (H + 2 s_k^2), s_k^2 (padded, 0)
   std::vector<double> m_value_sum;      // per node: the sum of its members' values
   std::vector<std::uint32_t> m_position;  // the position in tree order of every sample
+  std::vector<std::uint32_t> m_leaf_of;   // the leaf of every sample
+  Fixed_radius_grid m_exclusion_grid;     // the exclusion balls
+  std::vector<double> m_tree_values;      // the values in tree order
 };
 
 // The sum that `prm` selects, over `d`.
