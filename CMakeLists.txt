@@ -54,13 +54,16 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/CGAL_Non_local_point_set_surface_3Conf
 # The package's own programs (driver, examples, tests, benchmarks) for the building machine's
 # instruction set: the non-local sums are matrix products and exponentials that Eigen runs 2-4x
 # as fast with AVX2/AVX-512 and FMA as with the SSE2 baseline (413k samples: 81 s against
-# 115 s). A program of a user is compiled with that user's flags: the INTERFACE target adds none.
+# 115 s). Without contraction into FMAs (-ffp-contract=off): GCC contracts each inlined copy of
+# a function on its own, and the same call gave results differing in the last bit at different
+# call sites (a sequential and a parallel loop); Eigen's kernels use FMA explicitly anyway.
+# A program of a user is compiled with that user's flags: the INTERFACE target adds none.
 option(NLPSS_NATIVE_ARCH "Compile the package's programs with -march=native" ON)
 if(NLPSS_NATIVE_ARCH)
   include(CheckCXXCompilerFlag)
   check_cxx_compiler_flag(-march=native NLPSS_HAS_MARCH_NATIVE)
   if(NLPSS_HAS_MARCH_NATIVE)
-    add_compile_options(-march=native)
+    add_compile_options(-march=native -ffp-contract=off)
   endif()
 endif()
 

@@ -22,8 +22,13 @@ if(NLPSS_BENCHMARK_WITH_PCL)
 endif()
 if(NLPSS_BENCHMARK_WITH_PCL AND NLPSS_PCL_INCLUDE_DIR AND NLPSS_PCL_surface AND NLPSS_PCL_search AND NLPSS_PCL_kdtree
    AND NLPSS_PCL_common)
+  # Debian's PCL is built for the generic x86-64. With the rest of the program built with
+  # -march=native (even with Eigen's alignment capped at PCL's 16 bytes, even with pcl_mls.cpp
+  # alone generic), PCL's MLS freed memory it did not own inside the library (the library's
+  # calls bind to the program's copies of inline Eigen code): the whole program is generic.
   set_source_files_properties(pcl_mls.cpp PROPERTIES INCLUDE_DIRECTORIES "${NLPSS_PCL_INCLUDE_DIR}"
                               COMPILE_DEFINITIONS "NLPSS_WITH_PCL")
+  target_compile_options(nlpss_accuracy PRIVATE -march=x86-64 -mtune=generic)
   target_link_libraries(nlpss_accuracy PRIVATE ${NLPSS_PCL_LIBRARIES})
   message(STATUS "PCL found (${NLPSS_PCL_INCLUDE_DIR}): nlpss_accuracy compares with pcl::MovingLeastSquares")
 else()

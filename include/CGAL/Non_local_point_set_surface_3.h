@@ -14,6 +14,7 @@
 #include <cmath>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace CGAL {
@@ -190,7 +191,7 @@ public:
       m->sample_descriptor(m->desc2, nn.first, q.data());
     } else {
       {
-        typename LocalModel::Leave_out guard(*m->work, m->prm.leave_one_out && nn.second == 0 ? std::size_t(nn.first) : std::size_t(-1));
+        const typename State::Left_out guard(*m, m->prm.leave_one_out && nn.second == 0 ? std::size_t(nn.first) : std::size_t(-1));
         m->patches.compute(c.point, c.normal, d.data(), 1);
       }
       m->final_descriptor(d.data(), c.point, q.data());
@@ -303,6 +304,10 @@ private:
     // sample i there.
     std::shared_ptr<const PSS_sample_set_3> work;
     std::vector<std::uint32_t> internal;
+    // With S_t0 over cell representatives: the representative of every sample and the sum of
+    // every cell's normals (to leave a sample out of its cell); empty without cells.
+    std::vector<std::uint32_t> cell_of;
+    std::vector<Vector3> cell_normal_sum;
     LocalModel coarse, fine, fallback;
     NLPSS::internal::Patch_descriptor<LocalModel> patches;
     NLPSS::Scale_selection fallback_selection;
@@ -334,26 +339,49 @@ private:
     {
       return p.patch_size ? p.patch_size->resolve(fine.samples().average_spacing()) : coarse.scale() / 3;
     }
-    // The samples S_t0 is fitted to: the cell representatives (default cells of t0 / 4), or
+    // The samples S_t0 is fitted to: the cell representatives (default cells of t0 / 7.5), or
     // the samples themselves if the cells are 0 or too few representatives remain.
     static std::shared_ptr<const PSS_sample_set_3> coarse_samples(const std::shared_ptr<const PSS_sample_set_3>& s,
-                                                                  const NLPSS::Parameters& p)
+                                                                  const NLPSS::Parameters& p,
+                                                                  std::vector<std::uint32_t>& cell_of,
+                                                                  std::vector<Vector3>& normal_sums)
     {
       const double sp = s->average_spacing();
-      const double cell = p.coarse_cell ? p.coarse_cell->resolve(sp) : 0.0;
+      const double cell = p.coarse_cell ? p.coarse_cell->resolve(sp) : p.t0.resolve(sp) / NLPSS::Parameters::default_coarse_cells_per_t0;
       if (!(cell > 0)) return s;
       try {
-        auto r = PSS_sample_set_3::cell_representatives(*s, cell);
+        auto r = PSS_sample_set_3::cell_representatives(*s, cell, &cell_of, &normal_sums);
         if (r->size() >= 64) return r;
       } catch (const NLPSS::Invalid_point_set&) {
       }
+      cell_of.clear();
+      normal_sums.clear();
       return s;
     }
+    // Sample i (of `work`) left out of the fits of the calling thread: of those over the
+    // samples, and of those of S_t0 over cell representatives (its cell without it: with it,
+    // the patch values of p_i keep its noise through its cell, RMS +2.6 % at cells of t0 / 4).
+    class Left_out
+    {
+    public:
+      Left_out(const State& s, std::size_t i) : m_guard(*s.work, i)
+      {
+        if (i == std::size_t(-1) || s.cell_of.empty()) return;
+        const std::uint32_t c = s.cell_of[i];
+        const NLPSS::internal::Cell_downdate d =
+            NLPSS::internal::cell_without(s.coarse.samples(), c, s.cell_normal_sum[c], s.work->point(i), s.work->normal(i));
+        m_cell.emplace(d);
+      }
+
+    private:
+      typename LocalModel::Leave_out m_guard;
+      std::optional<NLPSS::internal::Cell_downdate_context> m_cell;
+    };
 
     State(std::shared_ptr<const PSS_sample_set_3> s, const NLPSS::Parameters& p)
       : samples(std::move(s)), prm(p), work(PSS_sample_set_3::spatially_ordered(*checked(samples, p))),
         internal(inverse(samples->spatial_order())),
-        coarse(coarse_samples(work, p), NLPSS::Length::absolute(p.t0.resolve(work->average_spacing()))),
+        coarse(coarse_samples(work, p, cell_of, cell_normal_sum), NLPSS::Length::absolute(p.t0.resolve(work->average_spacing()))),
         fine(work, p.t1), fallback(fine), patches(coarse, fine, p, patch_side(p, fine, coarse))
     {
       const double sp = samples->average_spacing();
@@ -422,7 +450,7 @@ private:
             // values are relative to is fitted without p_i as well (with p_i, reusing the
             // projection's last fit: RMS +4.4 % on the dimpled sphere at 50k), while Pi^t0(p_i)
             // keeps p_i (projected without it: +2.5 %).
-            typename LocalModel::Leave_out guard(S, prm.leave_one_out ? i : std::size_t(-1));
+            const Left_out guard(*this, prm.leave_one_out ? i : std::size_t(-1));
             patches.compute(c.point, c.normal, &desc[i], N);
             const int centre = P / 2;
             value[i] = prm.estimator == NLPSS::Estimator::displacement ? disp[i] : -double(desc[std::size_t(centre) * N + i]);

@@ -139,9 +139,13 @@ public:
   structure stay apart), each bin replaced by the mean of its positions and normals with the
   number of its samples as its mass (the models weigh a sample's kernel by its mass). A
   surface of scale t >> `cell` over them is the surface over `S` with t^2 / cell^2 fewer
-  neighbours per fit.
+  neighbours per fit. If given, `cell_of[i]` gets the representative of sample i and
+  `normal_sums` the sum of every cell's normals (before normalisation): what a fit needs to
+  leave one sample out of its cell.
   */
-  static std::shared_ptr<const PSS_sample_set_3> cell_representatives(const PSS_sample_set_3& S, double cell)
+  static std::shared_ptr<const PSS_sample_set_3> cell_representatives(const PSS_sample_set_3& S, double cell,
+                                                                      std::vector<std::uint32_t>* cell_of = nullptr,
+                                                                      std::vector<Vector3>* normal_sums = nullptr)
   {
     struct Bin { Vector3 p = Vector3::Zero(), n = Vector3::Zero(); double count = 0; std::size_t first = 0; };
     std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(S.size());
@@ -157,10 +161,17 @@ public:
     std::sort(keys.begin(), keys.end());
     std::vector<Vector3> p, n;
     std::vector<double> mass;
+    if (cell_of) cell_of->resize(S.size());
+    if (normal_sums) normal_sums->clear();
     for (std::size_t a = 0; a < keys.size();) {
       std::size_t b = a;
       Vector3 sp = Vector3::Zero(), sn = Vector3::Zero();
-      for (; b < keys.size() && keys[b].first == keys[a].first; ++b) { sp += S.point(keys[b].second); sn += S.normal(keys[b].second); }
+      for (; b < keys.size() && keys[b].first == keys[a].first; ++b) {
+        sp += S.point(keys[b].second);
+        sn += S.normal(keys[b].second);
+        if (cell_of) (*cell_of)[keys[b].second] = std::uint32_t(p.size());
+      }
+      if (normal_sums) normal_sums->push_back(sn);
       const double count = double(b - a);
       p.push_back(sp / count);
       n.push_back(sn.norm() > 1e-6 * count ? Vector3(sn) : S.normal(keys[a].second));
@@ -381,7 +392,7 @@ private:
     for (const auto& p : points) { const Vector3 d = p - m_centroid; cov += d * d.transpose(); }
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov, Eigen::EigenvaluesOnly);
     const Eigen::Vector3d ev = eig.eigenvalues();
-    if (!(ev[1] > 1e-20 * ev[2]))
+    if (!(ev[1] > 1e-14 * ev[2]))  // a width below 1e-7 of the length: rounding, not a surface
       throw Invalid_point_set("all samples lie on one line");
 
     m_points = std::move(points);

@@ -63,7 +63,8 @@ TEST(NLPSS, NoiseFreePlaneGivesZero)
 }
 
 // The paper's claim (ii): with a huge alpha the NLPSS is its local model at the fallback
-// scale, at the samples and away from them; with alpha = 0 it is the non-local mean alone.
+// scale, at the samples and away from them (its projection started, as NLPSS starts it, at
+// the base point); with alpha = 0 it is the non-local mean alone.
 TEST(NLPSS, HugeAlphaGivesTheLocalModelAndZeroTheNonLocalMean)
 {
   const Mesh mesh = make_shape("bumpy_sphere");
@@ -76,10 +77,14 @@ TEST(NLPSS, HugeAlphaGivesTheLocalModelAndZeroTheNonLocalMean)
   const double sp = samples->average_spacing();
   for (std::size_t i = 0; i < samples->size(); i += 97) {
     EXPECT_LT(s.confidence(i), 1e-6);
-    EXPECT_LT((s.project_sample(i).point - f.project(samples->point(i)).point).norm(), 1e-6 * sp);
+    const Vector3 b = s.base_point(i);
+    EXPECT_LT((s.project_sample(i).point - f.project(samples->point(i), &b).point).norm(), 1e-6 * sp);
     const Vector3 x = samples->point(i) + 0.7 * sp * samples->normal(i);
     EXPECT_NEAR(s.evaluate(x).value, f.evaluate(x).value, 1e-6 * sp);
-    EXPECT_LT((s.project(x).point - f.project(x).point).norm(), 1e-6 * sp);
+    const Vector3 bx = s.evaluate_non_local(x).base_point;
+    EXPECT_LT((s.project(x).point - f.project(x, &bx).point).norm(), 1e-6 * sp);
+    // From x itself the projection ends within its tolerance (1e-3 t_f per step) of that.
+    EXPECT_LT((s.project(x).point - f.project(x).point).norm(), 1e-2 * f.scale());
   }
   prm.alpha = 0;
   NLPSS z(samples, prm);
@@ -158,8 +163,12 @@ TEST(NLPSS, InvariantUnderSimilarityAndDescriptorsOfRotatedCopyMatch)
     P.push_back(scale * (R * samples->point(i)) + tr);
     N.push_back(R * samples->normal(i));
   }
-  NLPSS a(samples, Parameters());
-  NLPSS b(std::make_shared<const CGAL::PSS_sample_set_3>(P, N), Parameters());
+  // S_t0 over the samples: the default's cell representatives lie on an axis-aligned grid,
+  // which a rotation changes (the result then differs at the level of the grid's effect).
+  Parameters prm;
+  prm.coarse_cell = Length::spacings(0);
+  NLPSS a(samples, prm);
+  NLPSS b(std::make_shared<const CGAL::PSS_sample_set_3>(P, N), prm);
   EXPECT_NEAR(b.h(), scale * a.h(), 1e-6 * b.h());
   double desc_err = 0, desc_scale = 0, pos_err = 0;
   for (std::size_t i = 0; i < samples->size(); i += 13) {
@@ -402,9 +411,11 @@ TEST(NLPSS, CoarseSurfaceOverCellRepresentatives)
   }
   EXPECT_EQ(mass, double(samples->size()));
   EXPECT_LT(reps->size(), samples->size() / 5);
-  Parameters p;
+  Parameters p, over_samples;
   p.coarse_cell = Length::spacings(3.75);
-  NLPSS a(samples, Parameters()), b(samples, p);
+  over_samples.coarse_cell = Length::spacings(0);
+  NLPSS a(samples, over_samples), b(samples, p);
+  EXPECT_EQ(a.coarse_surface().samples().size(), samples->size());
   EXPECT_LT(b.coarse_surface().samples().size(), samples->size() / 5);
   const double ra = gt.errors(as_points(pts, filtered(a))).rms, rb = gt.errors(as_points(pts, filtered(b))).rms;
   std::printf("coarse surface over %zu cell representatives: RMS %.5g (over the samples: %.5g, %+.2f %%)\n", reps->size(), rb,
@@ -413,6 +424,45 @@ TEST(NLPSS, CoarseSurfaceOverCellRepresentatives)
   Parameters bad;
   bad.coarse_cell = Length::spacings(-1);
   EXPECT_THROW(NLPSS(samples, bad), CGAL::NLPSS::Invalid_parameter);
+}
+
+// Leaving sample i out of a fit over cell representatives (its cell downdated) is the fit over
+// the representatives of the samples without i.
+TEST(NLPSS, CellDowndateIsTheFitWithoutTheSample)
+{
+  const Mesh mesh = make_shape("dimpled_sphere");
+  const Point_list pts = sample(mesh, 10000, 0.005 * bbox_diagonal(mesh), 5);
+  const auto samples = make_samples(pts);
+  const double s = samples->average_spacing(), cell = 3.75 * s, t = 15 * s;
+  std::vector<std::uint32_t> cell_of;
+  std::vector<CGAL::NLPSS::Vector3> normal_sums;
+  const auto reps = CGAL::PSS_sample_set_3::cell_representatives(*samples, cell, &cell_of, &normal_sums);
+  ASSERT_EQ(cell_of.size(), samples->size());
+  ASSERT_EQ(normal_sums.size(), reps->size());
+  int tested = 0, emptied = 0;
+  for (std::size_t i = 0; i < samples->size() && tested < 6; i += 997) {
+    const CGAL::NLPSS::Vector3 p = samples->point(i);
+    if (((p - samples->bbox_min()).array() <= 0).any()) continue;  // the cells' origin would move
+    Point_list rest = pts;
+    rest.erase(rest.begin() + std::ptrdiff_t(i));
+    const auto without = CGAL::PSS_sample_set_3::cell_representatives(*make_samples(rest), cell);
+    emptied += reps->mass(cell_of[i]) == 1;
+    const CGAL::APSS_surface_3<K> over_rest(without, Length::absolute(t)), over_all(reps, Length::absolute(t));
+    for (double a : {0.0, 2.0, -3.0}) {
+      const CGAL::NLPSS::Vector3 x = p + a * s * samples->normal(i);
+      const auto e = over_rest.project(x), with_i = over_all.project(x);
+      // With the sample in its cell the fit moves measurably (the test can tell).
+      EXPECT_GT((e.point - with_i.point).norm(), 1e-7 * s) << i;
+      const CGAL::NLPSS::internal::Cell_downdate_context down(
+          CGAL::NLPSS::internal::cell_without(*reps, cell_of[i], normal_sums[cell_of[i]], p, samples->normal(i)));
+      const auto d = over_all.project(x);
+      EXPECT_LT((e.point - d.point).norm(), 1e-9 * s) << i;
+      EXPECT_LT((e.normal - d.normal).norm(), 1e-9) << i;
+    }
+    ++tested;
+  }
+  EXPECT_EQ(tested, 6);
+  std::printf("cell downdate: %d samples, %d in cells of one sample\n", tested, emptied);
 }
 
 TEST(NLPSS, RejectsBadParameters)

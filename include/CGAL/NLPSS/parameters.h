@@ -81,14 +81,19 @@ struct Parameters
   Length t0 = Length::spacings(15);
   /// Fine scale t1 of the patch values (paper: 2 to 4 s). Must be smaller than t0.
   Length t1 = Length::spacings(3);
-  /// If set, the coarse surface S_t0 is fitted to cell representatives of the samples (the
-  /// mean position and normal of the samples in cubes of this side, weighted by their number;
-  /// see `PSS_sample_set_3::cell_representatives()`): S_t0 is smooth at scale t0, and its fits
-  /// have about (t0 / cell)^2 neighbours instead of hundreds. Unset (the default) or 0: S_t0
-  /// over the samples themselves. (Measured at 20k samples, sigma 0.5 %, cell t0 / 4: RMS to
-  /// the truth +1.2 % on the dimpled sphere, -0.1 % on the ridged torus, -1.7 % on the blob;
-  /// not yet the default.)
+  /// The coarse surface S_t0 is fitted to cell representatives of the samples (the mean
+  /// position and normal of the samples in cubes of this side, weighted by their number; see
+  /// `PSS_sample_set_3::cell_representatives()`; a sample left out of its fit is left out of
+  /// its cell): S_t0 is smooth at scale t0, and its fits have about (t0 / cell)^2 neighbours
+  /// instead of thousands. Unset (the default): t0 / 7.5, `default_coarse_cells_per_t0`
+  /// (measured at 50k samples, sigma 0.5 %, on eight shapes: RMS to the truth within 0.4 % of
+  /// S_t0 over the samples; at 413k on the dimpled sphere +0.9 % and the coarse stage 2.2x as
+  /// fast; cells of t0 / 4 cost +1.6 % on the blob at 50k and +4 % at 413k). 0: S_t0 over the
+  /// samples themselves. The cubes are axis-aligned: a rotated copy of the samples gets a
+  /// result equal to the rotated result only statistically (with 0, to rounding).
   std::optional<Length> coarse_cell;
+  /// t0 divided by the default `coarse_cell`.
+  static constexpr double default_coarse_cells_per_t0 = 7.5;
   /// Side l of the square patch on the tangent plane; default t0 / 3 (paper section III.C).
   std::optional<Length> patch_size;
   /// Patch resolution n: patches of (2n + 1)^2 values (paper: 5 x 5, n = 2).

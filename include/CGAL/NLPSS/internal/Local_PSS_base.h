@@ -159,6 +159,51 @@ inline void samples_within(const PSS_sample_set_3& set, const Vector3& c, double
   view.pool->within(c, r, out);
 }
 
+// One cell representative of `set` replaced, for the fits of the calling thread, by the
+// representative of its cell without one sample (position, normal and mass of the others;
+// none if mass is 0): the leave-one-out of a sample from a fit over cell representatives.
+struct Cell_downdate
+{
+  const PSS_sample_set_3* set = nullptr;
+  std::uint32_t index = 0;
+  Vector3 point = Vector3::Zero(), normal = Vector3::UnitZ();
+  double mass = 0;
+};
+
+inline Cell_downdate& current_cell_downdate()
+{
+  thread_local Cell_downdate d;
+  return d;
+}
+
+// Representative `cell` of `cells` (see PSS_sample_set_3::cell_representatives, its normals'
+// sum `normal_sum`) without the member at p with normal n.
+inline Cell_downdate cell_without(const PSS_sample_set_3& cells, std::uint32_t cell, const Vector3& normal_sum,
+                                  const Vector3& p, const Vector3& n)
+{
+  Cell_downdate d;
+  d.set = &cells;
+  d.index = cell;
+  const double m = cells.mass(cell);
+  d.mass = m - 1;
+  if (d.mass > 0) {
+    d.point = (m * cells.point(cell) - p) / d.mass;
+    const Vector3 s = normal_sum - n;
+    d.normal = s.norm() > 1e-6 * d.mass ? Vector3(s.normalized()) : cells.normal(cell);
+  }
+  return d;
+}
+
+// Sets the calling thread's cell downdate for a scope.
+struct Cell_downdate_context
+{
+  Cell_downdate previous;
+  explicit Cell_downdate_context(const Cell_downdate& d) : previous(current_cell_downdate()) { current_cell_downdate() = d; }
+  ~Cell_downdate_context() { current_cell_downdate() = previous; }
+  Cell_downdate_context(const Cell_downdate_context&) = delete;
+  Cell_downdate_context& operator=(const Cell_downdate_context&) = delete;
+};
+
 struct Fit_context
 {
   Fit_view previous;
@@ -279,16 +324,31 @@ public:
     nb.d2.resize(found.size());
     nb.n.resize(found.size());
     nb.m.resize(found.size());
+    const Cell_downdate& down = current_cell_downdate();
+    const std::uint32_t replaced = down.set == &S ? down.index : std::uint32_t(-1);
+    std::size_t k = 0;
     for (std::size_t i = 0; i < found.size(); ++i) {
-      nb.index[i] = found[i].first;
-      nb.y[i] = (S.point(found[i].first) - q) * inv_r;
-      nb.d2[i] = nb.y[i].squaredNorm();
-      nb.n[i] = normals[found[i].first];
-      nb.m[i] = S.mass(found[i].first);
+      const std::uint32_t j = found[i].first;
+      nb.index[k] = j;
+      if (j == replaced) {
+        // The cell without the left-out sample: dropped if empty or out of the support.
+        nb.y[k] = (down.point - q) * inv_r;
+        nb.d2[k] = nb.y[k].squaredNorm();
+        nb.n[k] = down.normal;
+        nb.m[k] = down.mass;
+        k += down.mass > 0 && nb.d2[k] < 1;
+        continue;
+      }
+      nb.y[k] = (S.point(j) - q) * inv_r;
+      nb.d2[k] = nb.y[k].squaredNorm();
+      nb.n[k] = normals[j];
+      nb.m[k] = S.mass(j);
+      ++k;
     }
+    nb.index.resize(k); nb.y.resize(k); nb.d2.resize(k); nb.n.resize(k); nb.m.resize(k);
     if (view.normal_overrides)
       for (const auto& o : *view.normal_overrides)
-        for (std::size_t i = 0; i < found.size(); ++i)
+        for (std::size_t i = 0; i < k; ++i)
           if (nb.index[i] == o.first) nb.n[i] = o.second;
   }
 
