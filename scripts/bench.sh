@@ -31,8 +31,9 @@ DATA=${NLPSS_DATA:-../shared/data}
 [ -f /usr/include/pcl-1.13/pcl/surface/mls.h ] || ls /usr/include/pcl-*/pcl/surface/mls.h >/dev/null 2>&1 ||
   echo "bench.sh: PCL not found, the PCL MLS baseline is skipped (apt-get install libpcl-dev to add it)"
 cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$BUILD" -j "$(nproc)" --target nlpss_accuracy
+cmake --build "$BUILD" -j "$(nproc)" --target nlpss_accuracy bench_reconstruction
 ACC="$BUILD/bin/nlpss_accuracy"
+REC="$BUILD/bin/bench_reconstruction"
 mkdir -p "$OUT"
 [ $RESUME = 1 ] || : >"$OUT/run_info.txt"
 T_START=$(date +%s)
@@ -53,6 +54,7 @@ if [ $QUICK = 1 ]; then
   # and the NLPSS t0 sweep; nlbest: with the sweep; fine: local scales from 2 s)
   CASES=("dimpled_sphere 0.5" "blob 0.5" "dimpled_sphere 0.5 density=10" "mesh:$DATA/cgal/meshes/fandisk.off 0.5")
   THREADS_SIZES=("2 10000" "2 20000" "1 10000" "2 10000 exact")
+  MESH_SIZES=(20000)
 else
   N=50000
   # Equal-effort sweeps: 4 scales per local model, for the two-step baseline, PCL's MLS and
@@ -81,8 +83,9 @@ else
   CASES+=("facade 0.5 paper" "facade 1" "facade 0.25" "facade 0.5 density=10")
   # "threads N [exact]": exact = the exact sum over all samples (O(N^2)), the others indexed.
   THREADS_SIZES=("2 25000" "2 50000" "2 100000" "1 25000" "1 50000" "2 25000 exact" "2 50000 exact")
+  MESH_SIZES=(25000 50000 100000)
 fi
-if [ $LARGE = 1 ]; then THREADS_SIZES+=("2 173000" "2 413000"); fi
+if [ $LARGE = 1 ]; then THREADS_SIZES+=("2 173000" "2 413000"); MESH_SIZES+=(173000 413000); fi
 
 # ---- throughput (before accuracy, whose last cases are the least important): whole-set NLPSS
 # filtering (indexed and exact sums), local APSS at t1 = 3 s and t0 = 15 s ----
@@ -108,6 +111,26 @@ for ts in "${THREADS_SIZES[@]+"${THREADS_SIZES[@]}"}"; do
       sub(/t=/, "", $4); printf "apss_t%s,%s,%s,,%s,%s,%.1f,%s\n", $4, th, n, $8, $8, n / $8, peak }' "$OUT/tp.tmp" | tee -a "$TP_CSV"
 done
 rm -f "$OUT/time.tmp" "$OUT/tp.tmp"
+
+# ---- meshing: Poisson (CGAL's defaults) on the raw points, NLPSS as `nlpss reconstruct` meshes it
+# (Mesh_3, interpolated evaluation, default criteria); mesh RMS over 50 000 points on the faces ----
+MESH_CSV="$OUT/meshing.csv"
+if [ $RESUME = 0 ] || [ ! -s "$MESH_CSV" ]; then
+  echo "method,N,build_s,mesh_s,total_s,vertices,face_rms_pc,filtered_rms_pc,us_per_eval_1thread,peak_kib" >"$MESH_CSV"; fi
+for n in "${MESH_SIZES[@]}"; do
+  for model in poisson nlpss; do
+    if grep -q "^$model,$n," "$MESH_CSV"; then echo "== meshing $model N=$n: done already"; continue; fi
+    echo "== meshing $model N=$n ($(date -u +%H:%M:%S))"
+    /usr/bin/time -f "%M" -o "$OUT/time.tmp" "$REC" "$n" shape=dimpled_sphere model=$model eval=interpolated mesher=m3 >"$OUT/mesh.tmp"
+    peak=$(tail -1 "$OUT/time.tmp")
+    awk -v m=$model -v n="$n" -v peak="$peak" '{ for (i = 1; i < NF; i++) v[$i] = $(i + 1) } END {
+        if (m == "poisson") printf "%s,%s,,,%s,%s,%s,,,%s\n", m, n, v["total_s"], v["vertices"], v["face_rms_pc"], peak
+        else printf "%s,%s,%s,%s,%.2f,%s,%s,%s,%.2f,%s\n", m, n, v["build_s"], v["mesh_s"], v["build_s"] + v["mesh_s"],
+                    v["vertices"], v["face_rms_pc"], v["filtered_rms_pc"], 1e6 / v["evals_per_s_1thread"], peak }' \
+      "$OUT/mesh.tmp" | tee -a "$MESH_CSV"
+  done
+done
+rm -f "$OUT/time.tmp" "$OUT/mesh.tmp"
 
 # ---- accuracy ----
 ACC_CSV="$OUT/accuracy.csv"

@@ -3,13 +3,20 @@
 //
 // Reconstruction benchmark: evaluations per second of the implicit function and meshing time
 // of nlpss_surface_reconstruction_delaunay, on noisy samples of a ground-truth shape.
-//   bench_reconstruction N [shape=bumpy_sphere] [sigma=0.5] [model=nlpss|apss] [mesher=sm|m3]
-//                          [eval=exact|interpolated] [radius=4] [evals=2000] [mesh=0|1] [out=FILE.off]
+//   bench_reconstruction N [shape=bumpy_sphere] [sigma=0.5] [model=nlpss|apss|poisson] [mesher=sm|m3]
+//                          [eval=exact|interpolated] [radius=4] [distance=0.15] [error=distance/5] [evals=2000] [mesh=0|1]
+//                          [out=FILE.off]
+// model=poisson: CGAL's poisson_surface_reconstruction_delaunay on the raw points, its defaults.
+// The mesh RMS is over 50 000 points sampled on the faces (and over the vertices); for NLPSS,
+// the RMS of its filtered samples is printed beside it.
 // One line per measurement, "key value" pairs, for scripts/bench.sh.
 #include <CGAL/APSS_surface_3.h>
 #include <CGAL/Non_local_point_set_surface_3.h>
 #include <CGAL/nlpss_surface_reconstruction_delaunay.h>
 #include <CGAL/Surface_mesh.h>
+#include <CGAL/Polygon_mesh_processing/distance.h>
+#include <CGAL/compute_average_spacing.h>
+#include <CGAL/poisson_surface_reconstruction.h>
 #include <CGAL/boost/graph/IO/polygon_mesh_io.h>
 #include <nlpss_test_shapes.h>
 
@@ -45,6 +52,22 @@ void measure_evaluations(const Function& f, std::size_t count, const char* label
   std::printf("%s evals_per_s_1thread %.1f evals_per_s_all %.1f\n", label, one, all);
 }
 
+// RMS distance to the truth, in % of the diagonal, of the vertices and of 50 000 points
+// sampled on the faces (uniformly by area, fixed seed).
+void print_mesh_errors(const CGAL::Surface_mesh<Point>& mesh, const Ground_truth& gt, double diag, const char* label)
+{
+  double s2 = 0;
+  for (auto v : vertices(mesh)) s2 += std::pow(gt.distance(mesh.point(v)), 2);
+  std::vector<Point> on_faces;
+  CGAL::Polygon_mesh_processing::sample_triangle_mesh(
+      mesh, std::back_inserter(on_faces),
+      CGAL::parameters::number_of_points_on_faces(50000).do_sample_vertices(false).do_sample_edges(false).random_seed(1));
+  double f2 = 0;
+  for (const Point& p : on_faces) f2 += std::pow(gt.distance(p), 2);
+  std::printf("%s vertex_rms_pc %.4f face_rms_pc %.4f\n", label, 100 * std::sqrt(s2 / double(mesh.number_of_vertices())) / diag,
+              100 * std::sqrt(f2 / double(on_faces.size())) / diag);
+}
+
 template <class Surface>
 int run(const Surface& surface, double build_s, const Ground_truth& gt, double diag,
         std::map<std::string, std::string>& kv, const char* label)
@@ -57,15 +80,15 @@ int run(const Surface& surface, double build_s, const Ground_truth& gt, double d
   CGAL::NLPSS::Reconstruction_report rep;
   const auto mesher = kv["mesher"] == "m3" ? CGAL::NLPSS::Mesher::mesh_3 : CGAL::NLPSS::Mesher::surface_mesher;
   const bool ok = CGAL::point_set_surface_reconstruction_delaunay(
-      f, mesh, CGAL::NLPSS::parameters::facet_radius(std::stod(kv["radius"])).mesher(mesher).report(&rep));
+      f, mesh, CGAL::NLPSS::parameters::facet_radius(std::stod(kv["radius"])).facet_distance(std::stod(kv["distance"]))
+                   .error_bound(kv.count("error") ? std::stod(kv["error"]) : std::stod(kv["distance"]) / 5)
+                   .mesher(mesher).report(&rep));
   if (!ok) { std::fprintf(stderr, "meshing failed: %s\n", rep.message.c_str()); return 1; }
-  double s2 = 0;
-  for (auto v : vertices(mesh)) s2 += std::pow(gt.distance(mesh.point(v)), 2);
   std::printf("%s mesher %s vertices %zu faces %zu closed %d evaluations %zu mesh_s %.2f normals_s %.2f "
-              "evals_per_s_meshing %.1f vertex_rms_pc %.4f\n",
+              "evals_per_s_meshing %.1f\n",
               label, kv["mesher"].c_str(), rep.number_of_vertices, rep.number_of_faces, int(rep.closed),
-              rep.evaluations, rep.mesh_seconds, rep.normal_seconds, double(rep.evaluations) / rep.mesh_seconds,
-              100 * std::sqrt(s2 / double(mesh.number_of_vertices())) / diag);
+              rep.evaluations, rep.mesh_seconds, rep.normal_seconds, double(rep.evaluations) / rep.mesh_seconds);
+  print_mesh_errors(mesh, gt, diag, label);
   if (kv.count("out")) CGAL::IO::write_polygon_mesh(kv["out"], mesh, CGAL::parameters::stream_precision(17));
   return 0;
 }
@@ -73,12 +96,12 @@ int run(const Surface& surface, double build_s, const Ground_truth& gt, double d
 int main(int argc, char** argv)
 {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s N [shape=bumpy_sphere] [sigma=0.5] [model=nlpss|apss] [mesher=sm|m3] "
-                         "[eval=exact|interpolated] [radius=4] [evals=2000] [mesh=0|1] [out=FILE.off]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s N [shape=bumpy_sphere] [sigma=0.5] [model=nlpss|apss|poisson] [mesher=sm|m3] "
+                         "[eval=exact|interpolated] [radius=4] [distance=0.15] [error=distance/5] [evals=2000] [mesh=0|1] [out=FILE.off]\n", argv[0]);
     return 2;
   }
   std::map<std::string, std::string> kv{{"shape", "bumpy_sphere"}, {"sigma", "0.5"}, {"model", "nlpss"},
-                                        {"mesher", "sm"}, {"radius", "4"}, {"evals", "2000"}, {"mesh", "1"}, {"eval", "default"}};
+                                        {"mesher", "sm"}, {"radius", "4"}, {"distance", "0.15"}, {"evals", "2000"}, {"mesh", "1"}, {"eval", "default"}};
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
     const auto e = a.find('=');
@@ -97,13 +120,34 @@ int main(int argc, char** argv)
                 kv["sigma"].c_str(), kv["model"].c_str(), kv["eval"].c_str());
   try {
     const auto t = Clock::now();
+    if (kv["model"] == "poisson") {
+      // As CGAL's example: the average spacing over 6 neighbours, the default criteria.
+      const double spacing = CGAL::compute_average_spacing<CGAL::Sequential_tag>(pts, 6, np());
+      CGAL::Surface_mesh<Point> mesh;
+      if (!CGAL::poisson_surface_reconstruction_delaunay(pts.begin(), pts.end(), point_map(), normal_map(), mesh, spacing)) {
+        std::fprintf(stderr, "Poisson failed\n");
+        return 1;
+      }
+      std::printf("%s vertices %zu faces %zu total_s %.2f\n", label, std::size_t(mesh.number_of_vertices()),
+                  std::size_t(mesh.number_of_faces()), since(t));
+      print_mesh_errors(mesh, gt, diag, label);
+      if (kv.count("out")) CGAL::IO::write_polygon_mesh(kv["out"], mesh, CGAL::parameters::stream_precision(17));
+      return 0;
+    }
     if (kv["model"] == "apss")  // at the NLPSS default coarse scale t0
       return run(CGAL::APSS_surface_3<K>(samples, CGAL::NLPSS::Parameters().t0), 0.0, gt, diag, kv, label);
     CGAL::NLPSS::Parameters prm;
     if (kv["eval"] == "interpolated") prm.evaluation = CGAL::NLPSS::Evaluation::interpolated;
     else if (kv["eval"] == "exact") prm.evaluation = CGAL::NLPSS::Evaluation::exact;
     const CGAL::Non_local_point_set_surface_3<K> nl(samples, prm);
-    return run(nl, since(t), gt, diag, kv, label);
+    const double build_s = since(t);
+    double r2 = 0;
+    for (std::size_t i = 0; i < samples->size(); ++i) {
+      const CGAL::NLPSS::Vector3 q = nl.project_sample(i).point;
+      r2 += std::pow(gt.distance(Point(q.x(), q.y(), q.z())), 2);
+    }
+    std::printf("%s filtered_rms_pc %.4f\n", label, 100 * std::sqrt(r2 / double(samples->size())) / diag);
+    return run(nl, build_s, gt, diag, kv, label);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

@@ -73,8 +73,8 @@ local model at its best scale where nothing is similar.
 
 The descriptor and the spatial kernel are taken at x* = Pi^t0(x), so Pi_NL(x) is a
 single step and idempotent (moving along n^t0 does not change x*). How the sums run over the
-samples is `NLPSS::Parameters::sum`; away from the samples m_NL(x*) can be interpolated from
-the samples' values, for fast meshing (`NLPSS::Parameters::evaluation`).
+samples is `NLPSS::Parameters::sum`; away from the samples f_NL can be blended from the
+construction's results at the nearest samples, for fast meshing (`NLPSS::Parameters::evaluation`).
 
 The object is immutable after construction, cheap to copy (shared state) and its const
 member functions are thread safe.
@@ -170,18 +170,13 @@ public:
   /// f_NL(x) (eq. 11, blended with the fallback) and its terms.
   NLPSS::NLPSS_evaluation evaluate_non_local(const Vector3& x) const
   {
+    if (m->interpolated) return m->interpolated_evaluation(x);
     NLPSS::NLPSS_evaluation e;
     const NLPSS::PSS_projection c = m->coarse.project(x);
     e.flags = c.flags;
     e.base_point = c.point;
     e.base_normal = e.normal = c.normal;
     e.coarse_value = (x - c.point).dot(c.normal);
-    if (m->interpolated) {
-      // The height of the result above S_t0, interpolated from the samples' results.
-      e.displacement = m->interpolated_height(c.point);
-      e.value = e.coarse_value - e.displacement;
-      return e;
-    }
     thread_local std::vector<float> d, q;
     d.resize(m->P);
     q.resize(m->P);
@@ -327,7 +322,10 @@ private:
     std::vector<double> lambda;  // its share in the result
     std::vector<double> fb_value;  // <p_i - Pi^t_f(p_i), n^t_f>
     std::vector<Vector3> result, result_n;  // the result at the samples and its normal
-    std::vector<double> height;  // <result_i - Pi^t0(p_i), n^t0> (Evaluation::interpolated)
+    // Evaluation::interpolated: the coarse primitive at every base point and the height of the
+    // result above it, <result_i - Pi^t0(p_i), n^t0>.
+    std::vector<NLPSS::internal::Algebraic_sphere> base_fit;
+    std::vector<double> height;
 
     static const std::shared_ptr<const PSS_sample_set_3>& checked(const std::shared_ptr<const PSS_sample_set_3>& s, const NLPSS::Parameters& p)
     {
@@ -429,6 +427,7 @@ private:
       const double f_base = prm.two_stage ? 0.45 : 0.6, f_scale = f_base + 0.05, f_two = prm.two_stage ? 0.75 : f_scale;
       base.resize(N); base_n.resize(N); base_flags.resize(N); disp.resize(N); value.resize(N);
       desc.assign(std::size_t(P) * N, 0.f);
+      if (interpolated) base_fit.resize(N);
       const PSS_sample_set_3& S = *work;  // in spatial order: the loops run in it
       const bool ok = NLPSS::internal::parallel_for<ConcurrencyTag>(
           N,
@@ -444,6 +443,10 @@ private:
             base_n[i] = c.normal;
             base_flags[i] = c.flags;
             disp[i] = (S.point(i) - c.point).dot(c.normal);  // eq. (4)
+            if (interpolated) {
+              unsigned fit_flags = 0;
+              base_fit[i] = coarse.primitive(c.point, fit_flags);
+            }
             // Leave-one-out patch values: with p_i inside its own S_t1 fits, descriptors
             // similar to D_i would select samples whose displacement noise resembles p_i's
             // and the non-local mean would reproduce the noise. The coarse primitive that the
@@ -567,24 +570,46 @@ private:
       return len > 1e-12 ? Vector3(v / len) : a;
     }
 
-    // Evaluation::interpolated: the height of the result above a point c of S_t0 from the 8
-    // nearest samples' heights, weights (1 - d^2 / d_8^2)^2 (zero for the 8th: continuous in
-    // c). A weighted mean, not a least-squares plane: the plane (12 neighbours) was measured
-    // worse (mesh RMS 1.26 x the exact evaluation's on dimples, against 1.19 x for the mean),
-    // the error is the variance of the samples' m_NL rather than the flattening of the relief.
-    double interpolated_height(const Vector3& c) const
+    // Evaluation::interpolated: f_NL(x) = sum_j w_j (s_j(x) - h_j) / sum_j w_j over the 8
+    // samples nearest to x, s_j the coarse primitive fitted at Pi^t0(p_j) (a signed distance),
+    // h_j the height of the result above it, w_j = (1 - d_j^2 / d_8^2)^2 (zero for the 8th:
+    // continuous in x). Each term is the distance to the primitive offset by h_j, which
+    // passes through the result at p_j: no projection per evaluation, f^t0 and m_NL are
+    // blended together from the construction's fits.
+    NLPSS::NLPSS_evaluation interpolated_evaluation(const Vector3& x) const
     {
       thread_local std::vector<NLPSS::Neighbor> nb;
-      work->k_nearest(c, 8, nb);
+      work->k_nearest(x, interpolation_neighbors, nb);
       const double dk2 = nb.back().second;
-      double sw = 0, sv = 0;
+      double sw = 0, sd = 0, sh = 0;
+      Vector3 n = Vector3::Zero();
+      unsigned flags = 0;
+      const auto add = [&](std::size_t j, double w) {
+        const NLPSS::internal::Algebraic_sphere& s = base_fit[j];
+        sw += w;
+        sd += w * s.distance(x);
+        sh += w * height[j];
+        n += w * s.normal(x);
+        flags |= base_flags[j];
+      };
       for (const auto& q : nb) {
         const double a = dk2 > 0 ? 1 - q.second / dk2 : 0;
-        sw += a * a;
-        sv += a * a * height[q.first];
+        if (a > 0) add(q.first, a * a);
       }
-      return sw > 0 ? sv / sw : height[nb.front().first];  // all 8 equidistant: the nearest
+      if (!(sw > 0)) add(nb.front().first, 1);  // all 8 equidistant: the nearest
+      NLPSS::NLPSS_evaluation e;
+      e.flags = flags;
+      e.coarse_value = sd / sw;
+      e.displacement = sh / sw;
+      e.value = e.coarse_value - e.displacement;
+      const double len = n.norm();
+      e.base_normal = e.normal = len > 1e-12 ? Vector3(n / len) : base_n[nb.front().first];
+      e.base_point = x - e.coarse_value * e.base_normal;
+      return e;
     }
+    // 8: 12, 16 and 24 neighbours smooth f more and the meshers then place fewer vertices
+    // (face RMS 1.6 % more at 24, dimpled sphere, 50k); the evaluation costs 2.6 -> 5 us.
+    static constexpr std::size_t interpolation_neighbors = 8;
 
     // The MAD of the samples' residuals to S_t1 on up to 50000 samples: on 4000 the
     // estimate's own spread moved h, and the RMS of the result on the dimpled sphere at 50k by

@@ -280,10 +280,22 @@ public:
   void k_nearest(const Vector3& q, std::size_t k, std::vector<Neighbor>& out) const
   {
     k = (std::min)(k, size());
-    std::vector<std::uint32_t> idx(k);
-    std::vector<double> d2(k);
+    // No allocation for small k (the meshers' oracle calls make millions of these searches).
+    constexpr std::size_t small = 32;
+    std::uint32_t idx_small[small];
+    double d2_small[small];
+    std::vector<std::uint32_t> idx_big;
+    std::vector<double> d2_big;
+    std::uint32_t* idx = idx_small;
+    double* d2 = d2_small;
+    if (k > small) {
+      idx_big.resize(k);
+      d2_big.resize(k);
+      idx = idx_big.data();
+      d2 = d2_big.data();
+    }
     nanoflann::KNNResultSet<double, std::uint32_t> result(k);
-    result.init(idx.data(), d2.data());
+    result.init(idx, d2);
     m_tree->findNeighbors(result, q.data(), nanoflann::SearchParams());
     out.resize(result.size());
     for (std::size_t i = 0; i < out.size(); ++i) out[i] = Neighbor(idx[i], d2[i]);

@@ -52,14 +52,18 @@ inline double smoothstep(double u)
 so that code written for Poisson works by swapping the type.
 
 <b>The function.</b> Let `t0` be the reference scale of the surface (`t0()` of the non-local
-surface, `scale()` of a local model), `d(x)` the distance from `x` to the nearest sample and
-`c = data_radius_factor()` (2 by default). Then
+surface, `scale()` of a local model), `c = data_radius_factor()` (2 by default) and `d(x)` the
+distance from `x` to the nearest <em>cell representative</em>: the mean of the samples in a
+cube of side `t0 / 2` whose normals point to the same side, with their mean normal
+(`PSS_sample_set_3::cell_representatives()`). `d(x)` is within the cube's diagonal (0.87 `t0`)
+of the distance to the nearest sample, and searching the representatives from far away is
+cheap (inside a shape every sample is about as far). Then
 - for `d(x) <= c t0`: `f(x)` is the surface's own implicit function, `surface.evaluate(x).value`
   (for NLPSS the f_NL of eq. (11));
 - for `d(x) >= (c + 1) t0`: `f(x)` is the <em>far field</em> `g(x)`: the signed distance to
-  the tangent planes of the `k = 8` nearest samples, `g(x) = sum w_i <x - p_i, n_i> / sum w_i`
-  with `w_i = (1 - d_i^2 / d_k^2)^2` (`d_k` the distance to the k-th nearest sample, so a
-  sample entering the k nearest has weight 0 and `g` is continuous);
+  the tangent planes of the `k = 8` nearest cell representatives, `g(x) = sum w_i <x - p_i, n_i> / sum w_i`
+  with `w_i = (1 - d_i^2 / d_k^2)^2` (`d_k` the distance to the k-th nearest one, so a
+  representative entering the k nearest has weight 0 and `g` is continuous);
 - in between, `f = (1 - l) f_surface + l g` with `l = smoothstep((d - c t0) / t0)`;
 - finally `f` is replaced by `max(f, d(x) - D)`, `D = diag / 2 + (c + 1) t0` the
   <em>closing distance</em> (`diag` the samples' bounding box diagonal). No point inside a
@@ -247,43 +251,59 @@ private:
     mutable std::atomic<std::size_t> evaluations{0};
     static constexpr std::size_t far_k = 8;
 
+    // The cell representatives that d(x) and g(x) are computed over (or the samples).
+    std::shared_ptr<const PSS_sample_set_3> cells;
+
     State(const Surface& s, double cf) : surface(s), t0(NLPSS::internal::reference_scale(s)), c(cf)
     {
       if (!(cf > 0) || !std::isfinite(cf)) throw NLPSS::Invalid_parameter("data_radius_factor must be positive");
       if (!(t0 > 0)) throw NLPSS::Invalid_parameter("the surface's reference scale must be positive");
       closing = 0.5 * samples().bbox_diagonal() + (c + 1) * t0;
+      try {
+        cells = PSS_sample_set_3::cell_representatives(samples(), cell_per_t0 * t0);
+        if (cells->size() < far_k) cells.reset();
+      } catch (const NLPSS::Invalid_point_set&) {  // e.g. every representative on one line
+        cells.reset();
+      }
     }
+    // Cubes of t0 / 2: d(x) within 0.87 t0 of the distance to the samples, and a search from
+    // far away (the meshers evaluate f inside the shape, where every sample is about as far)
+    // visits a few thousand representatives instead of every sample: with the samples, the
+    // searches were three quarters of the meshing time of the interpolated NLPSS at 50k.
+    static constexpr double cell_per_t0 = 0.5;
 
     const PSS_sample_set_3& samples() const { return surface.samples(); }
+    const PSS_sample_set_3& data() const { return cells ? *cells : samples(); }
 
     Region region(const Vector3& x) const
     {
-      const double d = std::sqrt(samples().nearest(x).second);
+      const double d = std::sqrt(data().nearest(x).second);
       return d <= c * t0 ? NEAR_DATA : (d >= (c + 1) * t0 ? FAR_FIELD : BLEND);
     }
 
     double far_field(const Vector3& x) const
     {
       thread_local std::vector<NLPSS::Neighbor> nb;
-      samples().k_nearest(x, far_k, nb);
+      const PSS_sample_set_3& D = data();
+      D.k_nearest(x, far_k, nb);
       const double dk2 = nb.back().second;
       double sw = 0, sv = 0;
       for (const auto& q : nb) {
         const double a = dk2 > 0 ? 1 - q.second / dk2 : 0;
         const double w = a * a;
         sw += w;
-        sv += w * (x - samples().point(q.first)).dot(samples().normal(q.first));
+        sv += w * (x - D.point(q.first)).dot(D.normal(q.first));
       }
-      if (!(sw > 0)) {  // all k samples equidistant: the nearest one's plane
+      if (!(sw > 0)) {  // all k equidistant: the nearest one's plane
         const auto& q = nb.front();
-        return (x - samples().point(q.first)).dot(samples().normal(q.first));
+        return (x - D.point(q.first)).dot(D.normal(q.first));
       }
       return sv / sw;
     }
 
     double value(const Vector3& x) const
     {
-      const double d = std::sqrt(samples().nearest(x).second);
+      const double d = std::sqrt(data().nearest(x).second);
       const double l = NLPSS::internal::smoothstep((d - c * t0) / t0);
       double f = 0;
       if (l < 1) {

@@ -109,9 +109,9 @@ namespace parameters {
 CGAL_NLPSS_RECONSTRUCTION_NP(facet_angle)
 /// Upper bound of the surface Delaunay ball radius, in average spacings (default 4).
 CGAL_NLPSS_RECONSTRUCTION_NP(facet_radius)
-/// Upper bound of the facet-centre to surface distance, in average spacings (default 0.2).
+/// Upper bound of the facet-centre to surface distance, in average spacings (default 0.15).
 CGAL_NLPSS_RECONSTRUCTION_NP(facet_distance)
-/// Absolute bisection tolerance of the oracle, in average spacings (default facet_distance / 20).
+/// Absolute bisection tolerance of the oracle, in average spacings (default facet_distance / 5).
 CGAL_NLPSS_RECONSTRUCTION_NP(error_bound)
 /// kappa of the open-surface rule: faces farther than max(kappa t0, 2 s) from every sample are removed (default 0.5; 0 disables).
 CGAL_NLPSS_RECONSTRUCTION_NP(trim_factor)
@@ -200,8 +200,12 @@ struct Criteria_values
     using CGAL::parameters::get_parameter;
     angle = choose_parameter(get_parameter(np, CGAL::internal_np::nlpss_facet_angle), 25.0);
     radius = choose_parameter(get_parameter(np, CGAL::internal_np::nlpss_facet_radius), 4.0);
-    distance = choose_parameter(get_parameter(np, CGAL::internal_np::nlpss_facet_distance), 0.2);
-    error = choose_parameter(get_parameter(np, CGAL::internal_np::nlpss_error_bound), distance / 20);
+    // Distance 0.15 s: at 0.2 s the faces of the interpolated NLPSS (50k, sigma 0.5 %) were
+    // 1.10 x the filtered samples' RMS to the truth on the dimpled sphere and the ridged
+    // torus, 1.05-1.07 x at 0.15 s. The tolerance far below the noise of the zero set:
+    // 0.03 s against 0.01 s took 15 % fewer oracle calls at the same face RMS.
+    distance = choose_parameter(get_parameter(np, CGAL::internal_np::nlpss_facet_distance), 0.15);
+    error = choose_parameter(get_parameter(np, CGAL::internal_np::nlpss_error_bound), distance / 5);
     trim_factor = choose_parameter(get_parameter(np, CGAL::internal_np::nlpss_trim_factor), 0.5);
     data_radius_factor = choose_parameter(get_parameter(np, CGAL::internal_np::nlpss_data_radius_factor), 2.0);
 #if CGAL_NLPSS_HAS_SURFACE_MESHER
@@ -446,7 +450,7 @@ Either way the function returns false and the report says `cancelled`.
 
 \cgalNamedParamsBegin
  the parameters of `NLPSS::parameters` (facet_angle 25, facet_radius 4 s, facet_distance
- 0.2 s, error_bound facet_distance/20 s, trim_factor 0.5, data_radius_factor 2, mesher,
+ 0.15 s, error_bound facet_distance/5 s, trim_factor 0.5, data_radius_factor 2, mesher,
  topology `manifold_with_boundary`, report), and CGAL's `callback`, `random_seed` (seeds
  `CGAL::get_default_random()` used by Surface_mesher's seed search; Mesh_3 is seeded by its
  domain), `vertex_normal_map`.
@@ -478,8 +482,9 @@ surface, mirroring `poisson_surface_reconstruction_delaunay()`: builds
 the callback's first 40%), then meshes as `point_set_surface_reconstruction_delaunay()`.
 Every oracle call of the mesher evaluates f_NL: with the default `NLPSS::Evaluation::exact`
 that is a non-local sum per call (25 minutes of meshing for 25 000 samples on two cores); set
-`nlpss_parameters.evaluation = NLPSS::Evaluation::interpolated` for large inputs (15 times
-faster meshing, the same accuracy at that size; see the user manual).
+`nlpss_parameters.evaluation = NLPSS::Evaluation::interpolated` for anything but small inputs
+(one nearest-neighbour search per call: meshing 50 000 samples with Mesh_3 then takes about
+the time of Poisson's whole reconstruction; see the user manual, "Fast Evaluation for Meshing").
 
 \tparam PointRange a model of `ConstRange`.
 \tparam PolygonMesh a model of `MutableFaceGraph` (tested: `Surface_mesh`, `Polyhedron_3`).

@@ -417,6 +417,35 @@ TEST(ReconstructionFunction, InterpolatedEvaluationMatchesExactAtSamples)
   EXPECT_LE(rms, 0.5 * sigma);
 }
 
+// Exact samples of a sphere: the coarse primitives cached at the samples are the sphere itself
+// and every height is 0, so the blend is the signed distance to the sphere, to rounding.
+// (S_t0 over the samples: the means of cell representatives lie inside a curved surface.)
+TEST(ReconstructionFunction, InterpolatedEvaluationReproducesSphere)
+{
+  const Vector3 c(0.3, -2.0, 1.5);
+  const double R = 2.0;
+  Point_list pts;
+  for (const auto& d : fibonacci_directions(3000)) pts.emplace_back(Point(c.x(), c.y(), c.z()) + R * d, d);
+  const auto samples = std::make_shared<const CGAL::PSS_sample_set_3>(pts, np());
+  CGAL::NLPSS::Parameters prm;
+  prm.evaluation = CGAL::NLPSS::Evaluation::interpolated;
+  prm.coarse_cell = Length::spacings(0);
+  const NLPSS_surface nl(samples, prm);
+  const double s = samples->average_spacing();
+  Rng rng(11);
+  double worst = 0;
+  for (int i = 0; i < 500; ++i) {
+    Vector3 d(rng.gaussian(), rng.gaussian(), rng.gaussian());
+    d.normalize();
+    const Vector3 x = c + (R + 6 * s * (rng.uniform() - 0.5)) * d;
+    const CGAL::NLPSS::NLPSS_evaluation e = nl.evaluate_non_local(x);
+    worst = (std::max)(worst, std::abs(e.value - ((x - c).norm() - R)));
+    EXPECT_LT((e.normal - (x - c).normalized()).norm(), 1e-9);
+  }
+  std::printf("interpolated f_NL on an exact sphere: max |f - signed distance| = %.3g R\n", worst / R);
+  EXPECT_LT(worst, 1e-9 * R);
+}
+
 TEST(Reconstruction, OpenHemisphereIsTrimmed)
 {
   Input in;

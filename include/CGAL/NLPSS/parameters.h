@@ -37,19 +37,20 @@ enum class Estimator {
 };
 
 /// \ingroup PkgNLPSSRef
-/// How f_NL is evaluated at a point x that is not a sample (meshing, `project(x)`). Both take
-/// the non-local mean at x* = Pi^t0(x) (eq. 10-11), so f_NL(x) = f^t0(x) - m_NL(x*) and m_NL
-/// is a field on S_t0.
+/// How f_NL is evaluated at a point x that is not a sample (meshing, `project(x)`). At the
+/// samples both give the construction's results.
 enum class Evaluation {
-  /// m_NL(x*) from the patch at x* and its own non-local mean (eq. 11 as written): the cost of
-  /// one projection of a sample per evaluation.
+  /// Eq. 11 as written: f_NL(x) = f^t0(x) - m_NL(x*), x* = Pi^t0(x), m_NL(x*) from the patch
+  /// at x* and its own non-local mean: the cost of one projection of a sample per evaluation.
   exact,
-  /// m_NL(x*) interpolated from the samples' m_NL(p_i), computed once by the construction
-  /// (one more pass over the samples): `sum_j w_j m_NL(p_j) / sum_j w_j` over the 8 samples
-  /// nearest to x*, `w_j = (1 - d_j^2 / d_8^2)^2` (continuous in x). The cost of one coarse
-  /// projection per evaluation, about 10 times less than `exact`; the zero set passes near
-  /// the filtered samples. Less accurate: mesh RMS to the truth 1.04-1.23 x that of `exact`
-  /// on a fine relief (measured in the user manual, section "Fast Evaluation for Meshing").
+  /// f^t0 and m_NL blended from the construction's results at the 8 samples nearest to x:
+  /// `f_NL(x) = sum_j w_j (s_j(x) - h_j) / sum_j w_j`, `s_j` the coarse primitive fitted at
+  /// Pi^t0(p_j) (a signed distance, cached by the construction), `h_j` the height of the
+  /// result at p_j above it, `w_j = (1 - d_j^2 / d_8^2)^2` (continuous in x). Each term is the
+  /// distance to the coarse primitive offset through the result at p_j, so the zero set passes
+  /// near the filtered samples. One 8-nearest-neighbour search per evaluation (2-3 us at 50k
+  /// samples, against about 60 us for a coarse projection): meshing 50 000 samples costs
+  /// about Poisson's time (user manual, section "Fast Evaluation for Meshing").
   interpolated
 };
 
