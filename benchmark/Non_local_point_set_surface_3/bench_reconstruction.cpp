@@ -3,7 +3,7 @@
 //
 // Reconstruction benchmark: evaluations per second of the implicit function and meshing time
 // of nlpss_surface_reconstruction_delaunay, on noisy samples of a ground-truth shape.
-//   bench_reconstruction N [shape=bumpy_sphere] [sigma=0.5] [model=nlpss|apss|poisson] [mesher=sm|m3]
+//   bench_reconstruction N [shape=bumpy_sphere|mesh:PATH] [sigma=0.5] [model=nlpss|apss|poisson] [mesher=sm|m3]
 //                          [eval=exact|interpolated] [radius=4] [distance=0.15] [error=distance/5] [evals=2000] [mesh=0|1]
 //                          [out=FILE.off]
 // model=poisson: CGAL's poisson_surface_reconstruction_delaunay on the raw points, its defaults.
@@ -110,7 +110,15 @@ int main(int argc, char** argv)
   }
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // one line per measurement, as it happens
   const std::size_t N = std::stoul(argv[1]);
-  const Mesh shape = make_shape(kv["shape"]);
+  Mesh shape;
+  if (kv["shape"].rfind("mesh:", 0) == 0) {  // a triangle mesh read by CGAL, the true surface
+    if (!load_mesh(kv["shape"].substr(5), shape)) {
+      std::fprintf(stderr, "cannot read the mesh %s\n", kv["shape"].substr(5).c_str());
+      return 1;
+    }
+  } else {
+    shape = make_shape(kv["shape"]);
+  }
   const double diag = bbox_diagonal(shape);
   const Ground_truth gt(shape);
   const Point_list pts = sample(shape, N, std::stod(kv["sigma"]) / 100 * diag, 1);
