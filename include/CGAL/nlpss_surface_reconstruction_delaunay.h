@@ -296,7 +296,16 @@ bool mesh_implicit_function(const Function& f, PolygonMesh& out, const NP& np, d
       const CGAL::Bbox_3 box(bc.x() - bR, bc.y() - bR, bc.z() - bR, bc.x() + bR, bc.y() + bR, bc.z() + bR);
       const double half_diag = bR * std::sqrt(3.0);
       std::function<double(const Point&)> fn = oracle;
-      auto domain = make_implicit_mesh_domain<typename Types::Domain>(fn, box, rep.error_bound / half_diag);
+      // Seeds: segments of +-3 s along the normals of up to 64 samples spread over the set.
+      std::vector<K::Segment_3> seeds;
+      const PSS_sample_set_3& S = f.samples();
+      const std::size_t count = (std::min<std::size_t>)(64, S.size());
+      for (std::size_t k = 0; k < count; ++k) {
+        const std::size_t i = (k * S.size()) / count;
+        const Vector3 a = S.point(i) - 3 * s * S.normal(i), b = S.point(i) + 3 * s * S.normal(i);
+        seeds.emplace_back(Point(a.x(), a.y(), a.z()), Point(b.x(), b.y(), b.z()));
+      }
+      auto domain = make_implicit_mesh_domain<typename Types::Domain>(fn, box, rep.error_bound / half_diag, std::move(seeds));
       const auto criteria = make_facet_criteria<typename Types::Criteria>(cv.angle, rep.radius_bound, rep.distance_bound);
       const auto c3t3 = make_surface_mesh_3<typename Types::C3T3>(domain, criteria, cv.topology, &progress->stop);
       if (!progress->stop.load()) mesh_3_output(c3t3, tmp);

@@ -108,11 +108,43 @@ void surface_mesher_output(const C2T3& c2t3, TriangleMesh& mesh)
 
 // ---- Mesh_3 -----------------------------------------------------------------------------
 
+/// An implicit Mesh_3 domain whose initial points are found on given segments (across the
+/// data, along the samples' normals) before Mesh_3's own random ones: Mesh_3 refines only the
+/// components it was seeded on, and its segments from the bounding box centre can all end on
+/// a small component near the centre (a thin part of a noisy scan).
+template <class K>
+class Seeded_mesh_domain_3 : public CGAL::Labeled_mesh_domain_3<K>
+{
+public:
+  using Base = CGAL::Labeled_mesh_domain_3<K>;
+  Seeded_mesh_domain_3(const Base& base, std::vector<typename K::Segment_3> seeds)
+    : Base(base), m_seeds(std::move(seeds)) {}
+
+  struct Construct_initial_points
+  {
+    const Seeded_mesh_domain_3& d;
+    template <class OutputIterator>
+    OutputIterator operator()(OutputIterator pts, const int n = 12) const
+    {
+      for (const auto& seg : d.m_seeds) {
+        const auto patch = d.do_intersect_surface_object()(seg);
+        if (!patch) continue;
+        *pts++ = std::make_pair(std::get<0>(d.construct_intersection_object()(seg)), d.index_from_surface_patch_index(*patch));
+      }
+      return typename Base::Construct_initial_points(d)(pts, n);
+    }
+  };
+  Construct_initial_points construct_initial_points_object() const { return Construct_initial_points{*this}; }
+
+private:
+  std::vector<typename K::Segment_3> m_seeds;
+};
+
 /// The Mesh_3 types for an implicit domain over kernel K.
 template <class K, class ConcurrencyTag>
 struct Mesh_3_types
 {
-  using Domain = CGAL::Labeled_mesh_domain_3<K>;
+  using Domain = Seeded_mesh_domain_3<K>;
 #ifdef CGAL_LINKED_WITH_TBB
   using Tag = ConcurrencyTag;
 #else
@@ -125,14 +157,15 @@ struct Mesh_3_types
 
 /// `Labeled_mesh_domain_3::create_implicit_mesh_domain(f, bbox, relative_error_bound)`.
 /// The error bound of Mesh_3 is relative to half the diagonal of the bounding box.
-template <class Domain, class Function, class BoundingObject>
-Domain make_implicit_mesh_domain(const Function& f, const BoundingObject& bounds, double relative_error)
+template <class Domain, class Function, class BoundingObject, class Segments>
+Domain make_implicit_mesh_domain(const Function& f, const BoundingObject& bounds, double relative_error, Segments seeds)
 {
   namespace p = CGAL::parameters;
+  using Base = typename Domain::Base;
 #if CGAL_NLPSS_MESH_3_NAMED_PARAMETERS
-  return Domain::create_implicit_mesh_domain(f, bounds, p::relative_error_bound(relative_error));
+  return Domain(Base::create_implicit_mesh_domain(f, bounds, p::relative_error_bound(relative_error)), std::move(seeds));
 #else
-  return Domain::create_implicit_mesh_domain(f, bounds, p::relative_error_bound = relative_error);
+  return Domain(Base::create_implicit_mesh_domain(f, bounds, p::relative_error_bound = relative_error), std::move(seeds));
 #endif
 }
 
