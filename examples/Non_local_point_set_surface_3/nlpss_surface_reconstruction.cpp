@@ -40,14 +40,15 @@ int main(int argc, char** argv)
     }
   }
 
-  // NLPSS (default parameters), Surface_mesher, criteria relative to the spacing.
+  // NLPSS (the defaults for meshing: the interpolated evaluation), Surface_mesher, criteria
+  // relative to the spacing.
   Mesh mesh;
   CGAL::NLPSS::Reconstruction_report report;
   const bool ok = CGAL::nlpss_surface_reconstruction_delaunay(
       points, mesh,
       CGAL::NLPSS::parameters::facet_radius(3.0).report(&report).point_map(pm).normal_map(nm).callback(
           [](double p) { std::cerr << "\r" << int(100 * p) << "% "; return true; }),
-      CGAL::NLPSS::Parameters());
+      CGAL::NLPSS::Parameters::for_meshing());
   std::cerr << "\n";
   if (!ok) { std::cerr << "reconstruction failed: " << report.message << "\n"; return 1; }
   std::cout << report.number_of_vertices << " vertices, " << report.number_of_faces << " faces, "

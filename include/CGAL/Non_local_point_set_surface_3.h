@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -168,37 +169,15 @@ public:
 
   // ---- the surface ----------------------------------------------------------------
   /// f_NL(x) (eq. 11, blended with the fallback) and its terms.
+  /// NaN (all terms), flagged `NLPSS::NOT_CONVERGED`, at a NaN or infinite x.
   NLPSS::NLPSS_evaluation evaluate_non_local(const Vector3& x) const
   {
-    if (m->interpolated) return m->interpolated_evaluation(x);
-    NLPSS::NLPSS_evaluation e;
-    const NLPSS::PSS_projection c = m->coarse.project(x);
-    e.flags = c.flags;
-    e.base_point = c.point;
-    e.base_normal = e.normal = c.normal;
-    e.coarse_value = (x - c.point).dot(c.normal);
-    thread_local std::vector<float> d, q;
-    d.resize(m->P);
-    q.resize(m->P);
-    const NLPSS::Neighbor nn = m->work->nearest(x);
-    if (nn.second == 0 && m->prm.two_stage) {
-      // At a sample, its own (leave-one-out) stage-one descriptor, as in project_sample().
-      m->sample_descriptor(m->desc2, nn.first, q.data());
-    } else {
-      {
-        const typename State::Left_out guard(*m, m->prm.leave_one_out && nn.second == 0 ? std::size_t(nn.first) : std::size_t(-1));
-        m->patches.compute(c.point, c.normal, d.data(), 1);
-      }
-      m->final_descriptor(d.data(), c.point, q.data());
-    }
-    const NLPSS::Weighted_sum sum = m->final_sum(q.data(), c.point, nn.second == 0 ? std::size_t(nn.first) : NLPSS::internal::Non_local_sum::no_sample);
-    e.displacement = sum.mean();
-    e.confidence = m->confidence(sum.weight, c.point);
-    e.value = e.coarse_value - e.displacement;  // eq. (11)
-    if (e.confidence < 1) {
-      const NLPSS::PSS_evaluation f = m->fallback.evaluate(x);
-      e.value = e.confidence * e.value + (1 - e.confidence) * f.value;
-      e.normal = m->blend_normals(e.confidence, c.normal, f.normal);
+    if (!x.allFinite()) return State::undefined_evaluation();
+    NLPSS::NLPSS_evaluation e = m->interpolated ? m->interpolated_evaluation(x) : exact_evaluation(x);
+    if (!std::isfinite(e.value)) {  // so far away that the squared distances overflow
+      const unsigned flags = e.flags;
+      e = State::undefined_evaluation();
+      e.flags |= flags;
     }
     return e;
   }
@@ -283,6 +262,42 @@ public:
   { return Vector3(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())); }
 
 private:
+  // f_NL(x) by eq. (11) at x: a coarse projection, a patch and a non-local sum.
+  NLPSS::NLPSS_evaluation exact_evaluation(const Vector3& x) const
+  {
+    NLPSS::NLPSS_evaluation e;
+    const NLPSS::PSS_projection c = m->coarse.project(x);
+    if (!c.point.allFinite()) return State::undefined_evaluation();
+    e.flags = c.flags;
+    e.base_point = c.point;
+    e.base_normal = e.normal = c.normal;
+    e.coarse_value = (x - c.point).dot(c.normal);
+    thread_local std::vector<float> d, q;
+    d.resize(m->P);
+    q.resize(m->P);
+    const NLPSS::Neighbor nn = m->work->nearest(x);
+    if (nn.second == 0 && m->prm.two_stage) {
+      // At a sample, its own (leave-one-out) stage-one descriptor, as in project_sample().
+      m->sample_descriptor(m->desc2, nn.first, q.data());
+    } else {
+      {
+        const typename State::Left_out guard(*m, m->prm.leave_one_out && nn.second == 0 ? std::size_t(nn.first) : std::size_t(-1));
+        m->patches.compute(c.point, c.normal, d.data(), 1);
+      }
+      m->final_descriptor(d.data(), c.point, q.data());
+    }
+    const NLPSS::Weighted_sum sum = m->final_sum(q.data(), c.point, nn.second == 0 ? std::size_t(nn.first) : NLPSS::internal::Non_local_sum::no_sample);
+    e.displacement = sum.mean();
+    e.confidence = m->confidence(sum.weight, c.point);
+    e.value = e.coarse_value - e.displacement;  // eq. (11)
+    if (e.confidence < 1) {
+      const NLPSS::PSS_evaluation f = m->fallback.evaluate(x);
+      e.value = e.confidence * e.value + (1 - e.confidence) * f.value;
+      e.normal = m->blend_normals(e.confidence, c.normal, f.normal);
+    }
+    return e;
+  }
+
   // The operator's parts, in the order the construction computes them:
   //   base      eq. (4): Pi^t0(p_i), n^t0, m(p_i) for every sample (the coarse surface);
   //   patches   eq. (6)-(8): the descriptors of the samples (Patch_descriptor);
@@ -580,23 +595,18 @@ private:
     {
       thread_local std::vector<NLPSS::Neighbor> nb;
       work->k_nearest(x, interpolation_neighbors, nb);
-      const double dk2 = nb.back().second;
       double sw = 0, sd = 0, sh = 0;
       Vector3 n = Vector3::Zero();
       unsigned flags = 0;
-      const auto add = [&](std::size_t j, double w) {
+      const bool found = NLPSS::internal::blend_nearest(nb, [&](std::uint32_t j, double w) {
         const NLPSS::internal::Algebraic_sphere& s = base_fit[j];
         sw += w;
         sd += w * s.distance(x);
         sh += w * height[j];
         n += w * s.normal(x);
         flags |= base_flags[j];
-      };
-      for (const auto& q : nb) {
-        const double a = dk2 > 0 ? 1 - q.second / dk2 : 0;
-        if (a > 0) add(q.first, a * a);
-      }
-      if (!(sw > 0)) add(nb.front().first, 1);  // all 8 equidistant: the nearest
+      });
+      if (!found) return undefined_evaluation();
       NLPSS::NLPSS_evaluation e;
       e.flags = flags;
       e.coarse_value = sd / sw;
@@ -605,6 +615,15 @@ private:
       const double len = n.norm();
       e.base_normal = e.normal = len > 1e-12 ? Vector3(n / len) : base_n[nb.front().first];
       e.base_point = x - e.coarse_value * e.base_normal;
+      return e;
+    }
+    static NLPSS::NLPSS_evaluation undefined_evaluation()
+    {
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      NLPSS::NLPSS_evaluation e;
+      e.value = e.coarse_value = e.displacement = e.confidence = nan;
+      e.normal = e.base_normal = e.base_point = Vector3::Constant(nan);
+      e.flags = NLPSS::NOT_CONVERGED;
       return e;
     }
     // 8: 12, 16 and 24 neighbours smooth f more and the meshers then place fewer vertices

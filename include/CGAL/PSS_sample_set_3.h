@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <tuple>
@@ -32,6 +33,26 @@ namespace NLPSS {
 using Vector3 = Eigen::Vector3d;
 /// One neighbour found by a search: sample index and squared distance.
 using Neighbor = std::pair<std::uint32_t, double>;
+
+namespace internal {
+// The blend over the k nearest samples `nb` of a query (sorted by distance, as `k_nearest()`
+// returns them): add(j, w) with w = (1 - d_j^2 / d_k^2)^2, zero at the k-th so that the blend
+// is continuous in the query, or add(nearest, 1) if all k are equidistant (or the distances
+// overflow). False, and no call, if `nb` is empty.
+template <class Add>
+bool blend_nearest(const std::vector<Neighbor>& nb, Add&& add)
+{
+  if (nb.empty()) return false;
+  const double dk2 = nb.back().second;
+  bool any = false;
+  for (const Neighbor& q : nb) {
+    const double a = dk2 > 0 ? 1 - q.second / dk2 : 0;
+    if (a > 0) { add(q.first, a * a); any = true; }
+  }
+  if (!any) add(nb.front().first, 1.0);
+  return true;
+}
+} // namespace internal
 } // namespace NLPSS
 
 /*!
@@ -268,17 +289,21 @@ public:
   const Vector3& centroid() const { return m_centroid; }
 
   /// All samples strictly closer than `radius` to `q`, in kd-tree order (deterministic).
+  /// None if `q` has a NaN or infinite coordinate.
   void radius_search(const Vector3& q, double radius, std::vector<Neighbor>& out) const
   {
     out.clear();
+    if (!q.allFinite()) return;
     Radius_result result{radius * radius, out};
     m_tree->findNeighbors(result, q.data(), nanoflann::SearchParams(32, 0, false));
     out.resize(result.n);
   }
 
-  /// The `k` nearest samples of `q` (fewer if the set is smaller), sorted by distance.
+  /// The `k` nearest samples of `q` (fewer if the set is smaller), sorted by distance; none
+  /// if `q` has a NaN or infinite coordinate, or is so far that the squared distances overflow.
   void k_nearest(const Vector3& q, std::size_t k, std::vector<Neighbor>& out) const
   {
+    if (!q.allFinite()) { out.clear(); return; }
     k = (std::min)(k, size());
     // No allocation for small k (the meshers' oracle calls make millions of these searches).
     constexpr std::size_t small = 32;
@@ -301,14 +326,17 @@ public:
     for (std::size_t i = 0; i < out.size(); ++i) out[i] = Neighbor(idx[i], d2[i]);
   }
 
-  /// Distance from `q` to its nearest sample and the index of that sample.
+  /// The index of the sample nearest to `q` and its squared distance (sample 0 and NaN if `q`
+  /// has a NaN or infinite coordinate, infinity where the squared distances overflow).
   Neighbor nearest(const Vector3& q) const
   {
+    if (!q.allFinite()) return Neighbor(0, std::numeric_limits<double>::quiet_NaN());
     std::uint32_t idx = 0;
     double d2 = 0;
     nanoflann::KNNResultSet<double, std::uint32_t> result(1);
     result.init(&idx, &d2);
     m_tree->findNeighbors(result, q.data(), nanoflann::SearchParams());
+    if (result.size() == 0) return Neighbor(0, std::numeric_limits<double>::infinity());
     return Neighbor(idx, d2);
   }
 

@@ -169,6 +169,7 @@ public:
   /// The unit outward normal at x (Eigen vectors), as `normal()`.
   Vector3 unit_normal(const Vector3& x) const
   {
+    if (!x.allFinite()) return Vector3::Constant(std::numeric_limits<double>::quiet_NaN());
     const Vector3 g = gradient(x);
     const double len = g.norm();
     if (len > 1e-12 && std::isfinite(len)) return g / len;
@@ -286,23 +287,19 @@ private:
       thread_local std::vector<NLPSS::Neighbor> nb;
       const PSS_sample_set_3& D = data();
       D.k_nearest(x, far_k, nb);
-      const double dk2 = nb.back().second;
       double sw = 0, sv = 0;
-      for (const auto& q : nb) {
-        const double a = dk2 > 0 ? 1 - q.second / dk2 : 0;
-        const double w = a * a;
+      const bool found = NLPSS::internal::blend_nearest(nb, [&](std::uint32_t j, double w) {
         sw += w;
-        sv += w * (x - D.point(q.first)).dot(D.normal(q.first));
-      }
-      if (!(sw > 0)) {  // all k equidistant: the nearest one's plane
-        const auto& q = nb.front();
-        return (x - D.point(q.first)).dot(D.normal(q.first));
-      }
+        sv += w * (x - D.point(j)).dot(D.normal(j));
+      });
+      // Nothing found: x is not finite, or so far that the squared distances overflow (outside).
+      if (!found) return x.allFinite() ? std::numeric_limits<double>::infinity() : std::numeric_limits<double>::quiet_NaN();
       return sv / sw;
     }
 
     double value(const Vector3& x) const
     {
+      if (!x.allFinite()) return std::numeric_limits<double>::quiet_NaN();
       const double d = std::sqrt(data().nearest(x).second);
       const double l = NLPSS::internal::smoothstep((d - c * t0) / t0);
       double f = 0;

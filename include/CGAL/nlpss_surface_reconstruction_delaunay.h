@@ -296,13 +296,17 @@ bool mesh_implicit_function(const Function& f, PolygonMesh& out, const NP& np, d
       const CGAL::Bbox_3 box(bc.x() - bR, bc.y() - bR, bc.z() - bR, bc.x() + bR, bc.y() + bR, bc.z() + bR);
       const double half_diag = bR * std::sqrt(3.0);
       std::function<double(const Point&)> fn = oracle;
-      // Seeds: segments of +-3 s along the normals of up to 64 samples spread over the set.
+      // Mesh_3 refines only the components its initial points are on, and its own segments
+      // from the box centre can all end on a small component near the centre (a thin part of
+      // a noisy scan, whose sides' samples interpenetrate). Seeds: segments across the data,
+      // +-max(3 s, t0 / 3) along the normals of 64 samples spread along the spatial order.
       std::vector<K::Segment_3> seeds;
       const PSS_sample_set_3& S = f.samples();
+      const double half = (std::max)(3 * s, f.t0() / 3);
       const std::size_t count = (std::min<std::size_t>)(64, S.size());
       for (std::size_t k = 0; k < count; ++k) {
-        const std::size_t i = (k * S.size()) / count;
-        const Vector3 a = S.point(i) - 3 * s * S.normal(i), b = S.point(i) + 3 * s * S.normal(i);
+        const std::size_t i = S.spatial_order()[(k * S.size()) / count];
+        const Vector3 a = S.point(i) - half * S.normal(i), b = S.point(i) + half * S.normal(i);
         seeds.emplace_back(Point(a.x(), a.y(), a.z()), Point(b.x(), b.y(), b.z()));
       }
       auto domain = make_implicit_mesh_domain<typename Types::Domain>(fn, box, rep.error_bound / half_diag, std::move(seeds));
@@ -489,11 +493,12 @@ bool point_set_surface_reconstruction_delaunay(const SurfaceOrFunction& surface,
 surface, mirroring `poisson_surface_reconstruction_delaunay()`: builds
 `Non_local_point_set_surface_3<K>` with `nlpss_parameters` (progress of the construction to
 the callback's first 40%), then meshes as `point_set_surface_reconstruction_delaunay()`.
-Every oracle call of the mesher evaluates f_NL: with the default `NLPSS::Evaluation::exact`
-that is a non-local sum per call (25 minutes of meshing for 25 000 samples on two cores); set
-`nlpss_parameters.evaluation = NLPSS::Evaluation::interpolated` for anything but small inputs
-(one nearest-neighbour search per call: meshing 50 000 samples with Mesh_3 then takes about
-the time of Poisson's whole reconstruction; see the user manual, "Fast Evaluation for Meshing").
+Every oracle call of the mesher evaluates f_NL: the default parameters,
+`NLPSS::Parameters::for_meshing()`, select `NLPSS::Evaluation::interpolated` (one
+nearest-neighbour search per call: meshing 50 000 samples with Mesh_3 takes about the time of
+Poisson's whole reconstruction; see the user manual, "Fast Evaluation for Meshing").
+`NLPSS::Evaluation::exact` is a non-local sum per call (25 minutes of meshing for 25 000
+samples on two cores).
 
 \tparam PointRange a model of `ConstRange`.
 \tparam PolygonMesh a model of `MutableFaceGraph` (tested: `Surface_mesh`, `Polyhedron_3`).
@@ -502,14 +507,15 @@ the time of Poisson's whole reconstruction; see the user manual, "Fast Evaluatio
 \param np `point_map`, `normal_map` (required), `geom_traits`, `callback`,
 `NLPSS::parameters::reorient_normals()` (as for `PSS_sample_set_3`), and the named
 parameters of `point_set_surface_reconstruction_delaunay()`.
-\param nlpss_parameters the parameters of the non-local point set surface.
+\param nlpss_parameters the parameters of the non-local point set surface (default
+`NLPSS::Parameters::for_meshing()`).
 \return false if the construction or the meshing failed or was cancelled.
 \throws NLPSS::Invalid_point_set, NLPSS::Invalid_parameter on invalid input.
 */
 template <class PointRange, class PolygonMesh, class NamedParameters = parameters::Default_named_parameters>
 bool nlpss_surface_reconstruction_delaunay(const PointRange& points, PolygonMesh& out,
                                            const NamedParameters& np = parameters::default_values(),
-                                           const NLPSS::Parameters& nlpss_parameters = NLPSS::Parameters())
+                                           const NLPSS::Parameters& nlpss_parameters = NLPSS::Parameters::for_meshing())
 {
   using NP_helper = Point_set_processing_3_np_helper<PointRange, NamedParameters>;
   using GT = typename NP_helper::Geom_traits;
@@ -548,7 +554,7 @@ is available): the same with `NLPSS::parameters::mesher(NLPSS::Mesher::mesh_3)`.
 template <class PointRange, class PolygonMesh, class NamedParameters = parameters::Default_named_parameters>
 bool nlpss_surface_reconstruction_mesh_3(const PointRange& points, PolygonMesh& out,
                                          const NamedParameters& np = parameters::default_values(),
-                                         const NLPSS::Parameters& nlpss_parameters = NLPSS::Parameters())
+                                         const NLPSS::Parameters& nlpss_parameters = NLPSS::Parameters::for_meshing())
 {
   const Named_function_parameters<NLPSS::Mesher, internal_np::nlpss_mesher_t, NamedParameters> np2(
       NLPSS::Mesher::mesh_3, np);

@@ -488,6 +488,29 @@ TEST(Reconstruction, OpenHemisphereIsTrimmed)
   }
 }
 
+// A real shape with thin parts (CGAL's elephant), 20 000 samples at sigma 0.5 %: the two sides
+// of a thin part interpenetrate and f changes sign inside it, a small closed component near
+// the bounding box centre. Mesh_3's initial points (segments from the centre) all ended on
+// it: only that component was meshed, then trimmed ("every facet was farther than the trim
+// distance"). Seeded across the data, the elephant is meshed, every part of it.
+TEST(Reconstruction, Mesh3SeededOnTheDataMeshesAShapeWithThinParts)
+{
+  Input in;
+  if (!load_mesh(std::string(NLPSS_SHARED_DATA) + "/cgal/meshes/elephant.off", in.mesh)) GTEST_SKIP() << "no elephant.off";
+  in.diag = bbox_diagonal(in.mesh);
+  in.points = sample(in.mesh, 20000, 0.005 * in.diag, 1);
+  SM mesh;
+  Reconstruction_report rep;
+  ASSERT_TRUE(CGAL::nlpss_surface_reconstruction_mesh_3(in.points, mesh,
+                                                        NP::report(&rep).point_map(point_map()).normal_map(normal_map())))
+      << rep.message;
+  const Mesh_errors e = compare(mesh, in);
+  print("elephant NLPSS Mesh_3", rep, e);
+  EXPECT_GE(rep.number_of_vertices, 5000u);
+  EXPECT_LE(e.from_truth_max, 0.03);  // no part of the elephant is missing
+  EXPECT_LE(e.rms, 0.01);
+}
+
 TEST(Reconstruction, Mesh3ParallelRepeatedlyValid)
 {
   const Input in = make_input("sphere", 2500);

@@ -18,6 +18,11 @@
 //    against sequential evaluation is test_reconstruction's
 //    ReconstructionFunction.ConcurrentCallsMatchSequentialApssAndNlpss.)
 #include <CGAL/Non_local_point_set_surface_3.h>
+#include <CGAL/HPSS_surface_3.h>
+#include <CGAL/IMLS_surface_3.h>
+#include <CGAL/Point_set_surface_implicit_function_3.h>
+#include <CGAL/RIMLS_surface_3.h>
+#include <CGAL/SPSS_surface_3.h>
 #include <CGAL/nlpss_point_set_processing.h>
 #include <CGAL/point_set_surface_projection.h>
 #include <CGAL/IO/read_points.h>
@@ -34,6 +39,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -513,4 +519,76 @@ TEST(BadInput, OrientedInputsWithSharpEdgesAreAccepted)
         std::printf("%s: %.4f\n", what.c_str(), d);
         EXPECT_LT(d, 0.8 * CGAL::PSS_sample_set_3::maximum_normal_orientation_disagreement) << what;
       }
+}
+
+// Queries nobody should make, made anyway: a non-finite coordinate gives a NaN value flagged
+// NOT_CONVERGED (and no crash: the searches found no neighbour and the fits indexed an empty
+// neighbourhood); a finite query too far for its squared distances to be finite gives a
+// finite value or a flagged NaN, and the implicit function says "outside" there.
+namespace {
+template <class Surface>
+void expect_safe_queries(const Surface& surface, const std::string& what)
+{
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  const unsigned nc = CGAL::NLPSS::NOT_CONVERGED;
+  for (const Vector3 x : {Vector3(nan, 0, 0), Vector3(0, inf, 0), Vector3(0, 0, -inf), Vector3(nan, nan, nan)}) {
+    const CGAL::NLPSS::PSS_evaluation e = surface.evaluate(x);
+    EXPECT_TRUE(std::isnan(e.value)) << what << ": value " << e.value;
+    EXPECT_TRUE(e.flags & nc) << what;
+    EXPECT_TRUE(surface.project(x).flags & nc) << what;
+  }
+  for (const Vector3 x : {Vector3(1e300, 0, 0), Vector3(0, -1e300, 1e300), Vector3(1e150, 0, 0), Vector3(0, 0, 1e20)}) {
+    const CGAL::NLPSS::PSS_evaluation e = surface.evaluate(x);
+    EXPECT_TRUE(std::isfinite(e.value) || (e.flags & nc)) << what << ": value " << e.value << " at " << x.transpose();
+    const CGAL::NLPSS::PSS_projection p = surface.project(x);
+    EXPECT_TRUE(p.point.allFinite() || (p.flags & nc)) << what << " at " << x.transpose();
+  }
+}
+
+template <class Surface>
+void expect_safe_implicit_function(const Surface& surface, const std::string& what)
+{
+  const auto f = CGAL::make_point_set_surface_implicit_function_3(surface);
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  for (const Vector3 x : {Vector3(nan, 0, 0), Vector3(0, inf, 0), Vector3(0, 0, -inf)}) {
+    EXPECT_TRUE(std::isnan(f.value(x))) << what;
+    EXPECT_TRUE(std::isnan(f.distance_to_data(x))) << what;
+    EXPECT_FALSE(f.unit_normal(x).allFinite()) << what;
+  }
+  for (const Vector3 x : {Vector3(1e300, 0, 0), Vector3(0, -1e300, 1e300), Vector3(1e150, 0, 0), Vector3(0, 0, 1e20)}) {
+    EXPECT_GT(f.value(x), 0) << what << " at " << x.transpose();
+    EXPECT_GT(f(K::Point_3(x.x(), x.y(), x.z())), 0) << what;
+  }
+}
+} // namespace
+
+TEST(BadInput, NonFiniteAndHugeQueriesGiveFlaggedNaNsOnEveryModel)
+{
+  const Mesh shape = make_shape("sphere");
+  const Samples samples = std::make_shared<const CGAL::PSS_sample_set_3>(sample(shape, 2000, 0.003 * bbox_diagonal(shape), 7), np());
+  const Length t = Length::spacings(4);
+  expect_safe_queries(CGAL::SPSS_surface_3<K>(samples, t), "SPSS");
+  expect_safe_queries(CGAL::IMLS_surface_3<K>(samples, t), "IMLS");
+  expect_safe_queries(APSS(samples, t), "APSS");
+  expect_safe_queries(CGAL::RIMLS_surface_3<K>(samples, t), "RIMLS");
+  expect_safe_queries(CGAL::HPSS_surface_3<K>(samples, t), "HPSS");
+  expect_safe_implicit_function(APSS(samples, t), "APSS implicit function");
+  for (const auto ev : {CGAL::NLPSS::Evaluation::exact, CGAL::NLPSS::Evaluation::interpolated}) {
+    Parameters prm;
+    prm.evaluation = ev;
+    const NLPSS nl(samples, prm);
+    const std::string what = ev == CGAL::NLPSS::Evaluation::exact ? "NLPSS exact" : "NLPSS interpolated";
+    expect_safe_queries(nl, what);
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const CGAL::NLPSS::NLPSS_evaluation e = nl.evaluate_non_local(Vector3(nan, 0, 0));
+    EXPECT_TRUE(std::isnan(e.value) && std::isnan(e.displacement) && (e.flags & CGAL::NLPSS::NOT_CONVERGED)) << what;
+    expect_safe_implicit_function(nl, what + " implicit function");
+  }
+  // The searches themselves find nothing at a non-finite point.
+  std::vector<CGAL::NLPSS::Neighbor> nb(3);
+  samples->k_nearest(Vector3(std::numeric_limits<double>::quiet_NaN(), 0, 0), 8, nb);
+  EXPECT_TRUE(nb.empty());
+  samples->radius_search(Vector3(0, std::numeric_limits<double>::infinity(), 0), 1.0, nb);
+  EXPECT_TRUE(nb.empty());
+  EXPECT_TRUE(std::isnan(samples->nearest(Vector3(0, 0, std::numeric_limits<double>::quiet_NaN())).second));
 }

@@ -153,8 +153,19 @@ struct Parameters
   int tail_samples = 4096;
   /// Indexed sum: the dimension of the PCA projection of the descriptors that the index searches.
   int index_dimension = 8;
-  /// Evaluation away from the samples (see `Evaluation`).
+  /// Evaluation away from the samples (see `Evaluation`; the reconstruction functions default
+  /// to `for_meshing()`, which selects `Evaluation::interpolated`).
   Evaluation evaluation = Evaluation::exact;
+
+  /// The defaults with `evaluation = Evaluation::interpolated`: the default of the
+  /// reconstruction functions, whose meshers evaluate f_NL millions of times away from the
+  /// samples (with `Evaluation::exact`, 25 minutes of meshing for 25 000 samples).
+  static Parameters for_meshing()
+  {
+    Parameters p;
+    p.evaluation = Evaluation::interpolated;
+    return p;
+  }
 
   /// The paper's formulation: eq. (5) on raw displacements, gradient orientation (eq. 7).
   static Parameters paper()

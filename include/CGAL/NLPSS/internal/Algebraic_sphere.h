@@ -5,6 +5,7 @@
 
 #include <CGAL/PSS_sample_set_3.h>
 #include <cmath>
+#include <limits>
 
 namespace CGAL {
 namespace NLPSS {
@@ -30,6 +31,15 @@ struct Algebraic_sphere
     s.ul = unit_normal;
     s.u0 = -unit_normal.dot(point_local);
     s.u4 = 0;
+    return s;
+  }
+
+  // No primitive: NaN distance and normal everywhere.
+  static Algebraic_sphere undefined()
+  {
+    Algebraic_sphere s;
+    s.u0 = std::numeric_limits<double>::quiet_NaN();
+    s.ul = Vector3::Constant(s.u0);
     return s;
   }
 

@@ -8,6 +8,7 @@
 #include <CGAL/NLPSS/internal/Algebraic_sphere.h>
 
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -304,7 +305,8 @@ public:
         dk2 = dist[m_k - 1];
       } else {
         S.k_nearest(q, m_k, found);
-        dk2 = found.back().second;
+        // None where the squared distances overflow: an infinite, empty support.
+        dk2 = found.empty() ? std::numeric_limits<double>::infinity() : found.back().second;
       }
       const double grown = 1.5 * std::sqrt(dk2);
       if (grown > r) {
@@ -352,24 +354,32 @@ public:
           if (nb.index[i] == o.first) nb.n[i] = o.second;
   }
 
-  // The primitive fitted at q, with its flags.
+  // The primitive fitted at q, with its flags. At a non-finite q, or with no sample in the
+  // support, the undefined primitive (NaN distance and normal), flagged NOT_CONVERGED.
   Algebraic_sphere primitive(const Vector3& q, unsigned& flags) const
   {
     thread_local Neighborhood nb;
+    if (!q.allFinite()) { flags = NOT_CONVERGED; return Algebraic_sphere::undefined(); }
     gather(q, nb);
     flags = nb.flags;
-    Algebraic_sphere s = derived().fit(q, nb, flags);
-    return s;
+    if (nb.y.empty()) { flags |= NOT_CONVERGED; return Algebraic_sphere::undefined(); }
+    return derived().fit(q, nb, flags);
   }
 
   // ---- the point set surface -------------------------------------------------------
-  /// f(x): signed distance from x to the primitive fitted at x (negative inside).
+  /// f(x): signed distance from x to the primitive fitted at x (negative inside). NaN, flagged
+  /// `NOT_CONVERGED`, where it is not defined: at a NaN or infinite x, or where the squared
+  /// distances to the samples overflow.
   PSS_evaluation evaluate(const Vector3& x) const
   {
     PSS_evaluation e;
     const Algebraic_sphere s = primitive(x, e.flags);
     e.value = s.distance(x);
     e.normal = s.normal(x);
+    if (!std::isfinite(e.value)) {
+      e.value = std::numeric_limits<double>::quiet_NaN();
+      e.flags |= NOT_CONVERGED;
+    }
     return e;
   }
 
