@@ -28,11 +28,15 @@ BUILD=${NLPSS_BUILD_DIR:-build-bench}
 OUT=${NLPSS_BENCH_OUT:-bench-output}
 DATA=${NLPSS_DATA:-../shared/data}
 # PCL (Debian libpcl-dev, about 450 packages with VTK) is an optional baseline: not installed here.
-[ -f /usr/include/pcl-1.13/pcl/surface/mls.h ] || ls /usr/include/pcl-*/pcl/surface/mls.h >/dev/null 2>&1 ||
-  echo "bench.sh: PCL not found, the PCL MLS baseline is skipped (apt-get install libpcl-dev to add it)"
+HAVE_PCL=1
+[ -f /usr/include/pcl-1.13/pcl/surface/mls.h ] || ls /usr/include/pcl-*/pcl/surface/mls.h >/dev/null 2>&1 || HAVE_PCL=0
+[ $HAVE_PCL = 1 ] || echo "bench.sh: PCL not found, the PCL MLS baseline is skipped (apt-get install libpcl-dev to add it)"
 cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$BUILD" -j "$(nproc)" --target nlpss_accuracy bench_reconstruction
+cmake --build "$BUILD" -j "$(nproc)" --target nlpss_accuracy bench_reconstruction $([ $HAVE_PCL = 1 ] && echo nlpss_accuracy_pcl)
+# nlpss_accuracy is built for this machine like the driver; the PCL baseline needs a generic
+# build (benchmark/.../CMakeLists.txt): its method runs in nlpss_accuracy_pcl.
 ACC="$BUILD/bin/nlpss_accuracy"
+ACC_PCL="$BUILD/bin/nlpss_accuracy_pcl"
 REC="$BUILD/bin/bench_reconstruction"
 mkdir -p "$OUT"
 [ $RESUME = 1 ] || : >"$OUT/run_info.txt"
@@ -150,16 +154,25 @@ for c in "${CASES[@]}"; do
   esac
   echo "== accuracy $shape sigma=$sigma% ${extra:-} ($(date -u +%H:%M:%S))"
   rc=0
-  "$ACC" "$shape" "$N" "$sigma" $keys ${extra:-} >"$OUT/case.tmp" 2>>"$OUT/accuracy.log" || rc=$?
+  native_keys="$keys"
+  if [[ " $keys" == *" methods="*pcl* ]] && [ -x "$ACC_PCL" ]; then
+    native_keys=$(sed -E 's/(methods=[^ ]*),pcl/\1/' <<<"$keys")
+  fi
+  "$ACC" "$shape" "$N" "$sigma" $native_keys ${extra:-} >"$OUT/case.tmp" 2>>"$OUT/accuracy.log" || rc=$?
   if [ $rc = 3 ]; then echo "   skipped (missing file)"; continue; fi
   [ $rc = 0 ] || { echo "nlpss_accuracy failed ($rc) on $c" >&2; exit 1; }
+  if [ "$native_keys" != "$keys" ]; then  # the PCL rows, without the input row again
+    "$ACC_PCL" "$shape" "$N" "$sigma" $(sed -E 's/methods=[^ ]*/methods=pcl/' <<<"$keys") ${extra:-} >"$OUT/pcl.tmp" 2>>"$OUT/accuracy.log" ||
+      { echo "nlpss_accuracy_pcl failed on $c" >&2; exit 1; }
+    grep -v -e '^#' -e '^case,' -e ',input,' "$OUT/pcl.tmp" >>"$OUT/case.tmp"
+  fi
   cat "$OUT/case.tmp" >>"$OUT/accuracy.log"
   diagonal=$(sed -n 's/^# .*bbox diagonal \([0-9.e+-]*\),.*/\1/p' "$OUT/case.tmp" | head -1)
   grep -v -e '^#' -e '^case,' "$OUT/case.tmp" | sed "s/\$/,$diagonal/" >>"$ACC_CSV"
   grep ',best,' "$OUT/case.tmp" | cut -d, -f2,4,5 | tr '\n' ' '; echo
   echo "$c" >>"$OUT/cases_done.txt"
 done
-rm -f "$OUT/case.tmp"
+rm -f "$OUT/case.tmp" "$OUT/pcl.tmp"
 
 echo "wall $(( $(date +%s) - T_START )) s, finished $(date -u '+%H:%M UTC')" >>"$OUT/run_info.txt"
 /usr/bin/python3 scripts/plot_bench.py "$OUT"

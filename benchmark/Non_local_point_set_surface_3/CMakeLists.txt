@@ -25,12 +25,16 @@ if(NLPSS_BENCHMARK_WITH_PCL AND NLPSS_PCL_INCLUDE_DIR AND NLPSS_PCL_surface AND 
   # Debian's PCL is built for the generic x86-64. With the rest of the program built with
   # -march=native (even with Eigen's alignment capped at PCL's 16 bytes, even with pcl_mls.cpp
   # alone generic), PCL's MLS freed memory it did not own inside the library (the library's
-  # calls bind to the program's copies of inline Eigen code): the whole program is generic.
-  set_source_files_properties(pcl_mls.cpp PROPERTIES INCLUDE_DIRECTORIES "${NLPSS_PCL_INCLUDE_DIR}"
-                              COMPILE_DEFINITIONS "NLPSS_WITH_PCL")
-  target_compile_options(nlpss_accuracy PRIVATE -march=x86-64 -mtune=generic)
-  target_link_libraries(nlpss_accuracy PRIVATE ${NLPSS_PCL_LIBRARIES})
-  message(STATUS "PCL found (${NLPSS_PCL_INCLUDE_DIR}): nlpss_accuracy compares with pcl::MovingLeastSquares")
+  # calls bind to the program's copies of inline Eigen code): a program with PCL is generic.
+  # Generic code filters 1.66 times slower (blob, 413k: 98 s against 59 s; the sums' float
+  # matrix products without AVX), so nlpss_accuracy stays native and without PCL, and
+  # nlpss_accuracy_pcl, the same program for generic x86-64 with PCL, runs the `pcl` method.
+  add_executable(nlpss_accuracy_pcl nlpss_accuracy.cpp pcl_mls.cpp)
+  target_include_directories(nlpss_accuracy_pcl PRIVATE ${NLPSS_TEST_INCLUDE} ${NLPSS_PCL_INCLUDE_DIR})
+  target_compile_definitions(nlpss_accuracy_pcl PRIVATE NLPSS_WITH_PCL)
+  target_compile_options(nlpss_accuracy_pcl PRIVATE -march=x86-64 -mtune=generic)
+  target_link_libraries(nlpss_accuracy_pcl PRIVATE CGAL::Non_local_point_set_surface_3 ${NLPSS_PCL_LIBRARIES})
+  message(STATUS "PCL found (${NLPSS_PCL_INCLUDE_DIR}): nlpss_accuracy_pcl compares with pcl::MovingLeastSquares")
 else()
   message(STATUS "PCL MLS baseline not built (Debian libpcl-dev missing, or NLPSS_BENCHMARK_WITH_PCL=OFF)")
 endif()

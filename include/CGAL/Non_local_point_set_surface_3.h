@@ -70,7 +70,10 @@ f(x) = lambda f_NL(x) + (1 - lambda) f^t_f(x), Pi(x) = lambda Pi_NL(x) + (1 - la
 alpha M counts the fallback's samples as perfectly similar patches (the paper's
 alpha Z_t w_t); t_f is chosen by cross-validation (`NLPSS::Scale_selection`), so that a clean
 input keeps the detail that the local model at a small scale keeps, and a noisy one gets the
-local model at its best scale where nothing is similar.
+local model at its best scale where nothing is similar. Like S_t0, the fallback fits cell
+representatives of the samples (cubes of t_f / 7.5, or in the proportion `coarse_cell` / t0)
+where a cell is at least a spacing and at most twice the noise (the fallback's cross-validated
+prediction error; clean input keeps the samples).
 
 The descriptor and the spatial kernel are taken at x* = Pi^t0(x), so Pi_NL(x) is a
 single step and idempotent (moving along n^t0 does not change x*). How the sums run over the
@@ -144,7 +147,8 @@ public:
   int patch_resolution() const { return m->patches.resolution(); }
   /// The similarity h in use (given, or `h_factor * sqrt(2) * estimated_patch_noise()`).
   double h() const { return m->h; }
-  /// The local model the result boils down to where no similar patch is found.
+  /// The local model the result boils down to where no similar patch is found (over cell
+  /// representatives of the samples on noisy input, see the class documentation).
   const LocalModel& fallback_surface() const { return m->fallback; }
   /// How its scale was chosen (the cross-validation scores), or scored if it was given.
   const NLPSS::Scale_selection& fallback_scale_selection() const { return m->fallback_selection; }
@@ -507,8 +511,9 @@ private:
             // One search for the fallback's kernel mass at the base point and its projection.
             thread_local NLPSS::internal::Neighbor_pool pool;
             thread_local std::vector<NLPSS::Neighbor> found;
-            pool.fill(S, S.point(i), sample_pool_radius * fallback.scale(), found);
-            NLPSS::internal::Fit_context pooled(S, pool);
+            const PSS_sample_set_3& F = fallback.samples();
+            pool.fill(F, S.point(i), sample_pool_radius * fallback.scale(), found);
+            NLPSS::internal::Fit_context pooled(F, pool);
             mnl[i] = sums[i].mean();
             lambda[i] = confidence(sums[i].weight, base[i]);
             result[i] = base[i] + mnl[i] * base_n[i];  // eq. (10)
@@ -561,7 +566,28 @@ private:
       std::vector<Vector3> qb, qn;
       for (std::size_t i : queries) { qb.push_back(base[i]); qn.push_back(base_n[i]); }
       fallback_selection = NLPSS::internal::select_scale<ConcurrencyTag>(fine, candidates, queries, qb, qn, normals);
-      fallback = fine.at_scale(NLPSS::Length::absolute(fallback_selection.scale));
+      const double tf = fallback_selection.scale;
+      fallback = fine.at_scale(NLPSS::Length::absolute(tf));
+      // Over cell representatives in the proportion of S_t0's cells to t0, where a cell is at
+      // least a spacing and at most twice the noise: the blend projects every sample whose
+      // confidence is below 1 onto the fallback, and at the largest candidate scale (22.6 s)
+      // its fits ran over thousands of samples (blob, 413k samples: the blend 18.6 -> 8.7 s,
+      // RMS -0.09 %). The mean of a cell lies about c^2 / (12 R) inside a surface of radius R
+      // (S_t0's displacements make up for it, the fallback's result would not): for c <= 2 sigma
+      // that is sigma^2 / (3 R), added in quadrature to an error of about sigma / 10 (+0.2 % at
+      // sigma = R / 60). The noise: the cross-validated prediction error at t_f (sigma where
+      // the fallback smooths noise; about 0 on clean input, which keeps the samples: exact on a
+      // sphere). (sigma_sample, the residual to S_t1, is 2.4-6 times smaller than the noise.)
+      const double sp = S.average_spacing();
+      const double t0 = coarse.scale();
+      const double cell = tf * (prm.coarse_cell ? prm.coarse_cell->resolve(sp) / t0 : 1 / NLPSS::Parameters::default_coarse_cells_per_t0);
+      if (!cell_of.empty() && cell >= sp && cell <= 2 * fallback_selection.prediction_rms) {
+        try {
+          auto reps = PSS_sample_set_3::cell_representatives(S, cell);
+          if (reps->size() >= 64) fallback = fine.over(reps, tf);
+        } catch (const NLPSS::Invalid_point_set&) {
+        }
+      }
       fallback.set_projection_tolerance(projection_tolerance * fallback.scale());
     }
 
@@ -572,9 +598,10 @@ private:
       if (!(W > 0)) return 0.0;
       thread_local std::vector<NLPSS::Neighbor> nb;
       const double r = fallback.scale(), r2 = r * r;
-      NLPSS::internal::samples_within(*work, c, r, nb);
+      const PSS_sample_set_3& F = fallback.samples();
+      NLPSS::internal::samples_within(F, c, r, nb);
       double M = 0;
-      for (const auto& q : nb) M += NLPSS::internal::pss_weight(q.second / r2);
+      for (const auto& q : nb) M += F.mass(q.first) * NLPSS::internal::pss_weight(q.second / r2);
       return W / (W + alpha * M);
     }
 

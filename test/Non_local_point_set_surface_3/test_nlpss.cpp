@@ -94,6 +94,32 @@ TEST(NLPSS, HugeAlphaGivesTheLocalModelAndZeroTheNonLocalMean)
   }
 }
 
+// At a large fallback scale on noisy input the fallback fits cell representatives (cubes of
+// t_f / 7.5, at most twice the noise: here 16 s / 7.5 = 0.085, the noise 0.054), as S_t0 does: where it alone makes the result (a huge
+// alpha), the result is as close to the truth as with the fallback over the samples (no
+// cells: coarse_cell = 0). (On clean input the fallback stays over the samples: the catalogue's
+// exact spheres are reproduced to 1e-6, test_reliability.)
+TEST(NLPSS, FallbackOverCellsIsAsAccurateAsOverTheSamples)
+{
+  const Mesh mesh = make_shape("bumpy_sphere");
+  const Ground_truth gt(mesh);
+  const Point_list pts = sample(mesh, 20000, 0.015 * bbox_diagonal(mesh), 4);
+  const auto samples = make_samples(pts);
+  Parameters prm;
+  prm.alpha = 1e12;
+  prm.fallback_scale = Length::spacings(16);
+  const NLPSS cells(samples, prm);
+  prm.coarse_cell = Length::spacings(0);
+  const NLPSS plain(samples, prm);
+  EXPECT_LT(cells.fallback_surface().samples().size(), 3 * samples->size() / 4);
+  EXPECT_EQ(&plain.fallback_surface().samples(), &plain.fine_surface().samples());
+  const double with_cells = gt.errors(as_points(pts, filtered(cells))).rms, without = gt.errors(as_points(pts, filtered(plain))).rms;
+  std::printf("fallback at 16 s: RMS %.6g over cells (%zu representatives), %.6g over the samples, noisy %.6g\n",
+              with_cells, cells.fallback_surface().samples().size(), without, gt.errors(pts).rms);
+  EXPECT_LT(with_cells, 1.01 * without);
+  EXPECT_LT(with_cells, 0.7 * gt.errors(pts).rms);
+}
+
 // The fallback scale: small where the local model fits the clean samples to the precision of
 // their sampling, larger with noise; a given scale is used as it is.
 TEST(NLPSS, FallbackScaleIsCrossValidated)

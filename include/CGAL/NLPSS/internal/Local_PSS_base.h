@@ -267,6 +267,15 @@ public:
   void set_support_neighbors(std::size_t k) { if (k < 1) throw Invalid_parameter("support_neighbors must be >= 1"); m_k = k; }
   /// The same model at another scale, sharing the samples.
   Derived at_scale(Length t) const { Derived d(static_cast<const Derived&>(*this)); d.reset_scale(t); return d; }
+  /// The same model over other samples (e.g. cell representatives), at the absolute scale t.
+  Derived over(std::shared_ptr<const PSS_sample_set_3> samples, double t) const
+  {
+    if (!samples) throw Invalid_parameter("null sample set");
+    Derived d(static_cast<const Derived&>(*this));
+    static_cast<Local_PSS_base&>(d).m_samples = std::move(samples);
+    d.reset_scale(Length::absolute(t));
+    return d;
+  }
 
   void set_projection_tolerance(double tol) { m_tolerance = tol; }
   void set_max_iterations(int it) { m_max_iterations = it; }
