@@ -336,6 +336,7 @@ private:
     std::vector<double> value;   // the averaged value: m(p_i) or -M_i(0,0)
     std::vector<float> desc;     // the descriptors, P x N (structure of arrays)
     std::vector<float> desc2;    // the stage-one denoised descriptors (two-stage estimator)
+    std::shared_ptr<const NLPSS::internal::Fixed_radius_grid> exclusion_grid;  // of the sums' exclusion balls
     std::unique_ptr<NLPSS::internal::Non_local_sum> stage1, stage2;  // stage2 null with one stage
     std::vector<double> mnl;     // m_NL(p_i), the non-local mean (eq. 5)
     std::vector<double> lambda;  // its share in the result
@@ -356,15 +357,22 @@ private:
     {
       return p.patch_size ? p.patch_size->resolve(fine.samples().average_spacing()) : coarse.scale() / 3;
     }
-    // The samples S_t0 is fitted to: the cell representatives (default cells of t0 / 7.5), or
-    // the samples themselves if the cells are 0 or too few representatives remain.
+    // The side of the cells of a fit at `scale` (S_t0 at t0, the fallback at t_f): `coarse_cell`
+    // in proportion (it is given for t0), by default scale / 7.5.
+    static double cell_side(const NLPSS::Parameters& p, double spacing, double scale)
+    {
+      if (!p.coarse_cell) return scale / NLPSS::Parameters::default_coarse_cells_per_t0;
+      return p.coarse_cell->resolve(spacing) * (scale / p.t0.resolve(spacing));
+    }
+    // The samples S_t0 is fitted to: the cell representatives, or the samples themselves if the
+    // cells are 0 or too few representatives remain.
     static std::shared_ptr<const PSS_sample_set_3> coarse_samples(const std::shared_ptr<const PSS_sample_set_3>& s,
                                                                   const NLPSS::Parameters& p,
                                                                   std::vector<std::uint32_t>& cell_of,
                                                                   std::vector<Vector3>& normal_sums)
     {
       const double sp = s->average_spacing();
-      const double cell = p.coarse_cell ? p.coarse_cell->resolve(sp) : p.t0.resolve(sp) / NLPSS::Parameters::default_coarse_cells_per_t0;
+      const double cell = cell_side(p, sp, p.t0.resolve(sp));
       if (!(cell > 0)) return s;
       try {
         auto r = PSS_sample_set_3::cell_representatives(*s, cell, &cell_of, &normal_sums);
@@ -437,6 +445,7 @@ private:
       d.rotations = patches.compares_rotations();
       d.samples = work.get();
       d.exclusion = exclusion;
+      d.exclusion_grid = exclusion_grid;
       return d;
     }
 
@@ -485,6 +494,7 @@ private:
       h = prm.h ? *prm.h : prm.h_factor * std::sqrt(2.0) * sigma_patch;
       if (!(h > 0)) h = 1e-6 * S.average_spacing();  // noise-free input: only identical patches match
       inv_h2 = 1 / (h * h);
+      if (exclusion > 0) exclusion_grid = std::make_shared<const NLPSS::internal::Fixed_radius_grid>(S, exclusion);
       stage1 = NLPSS::internal::make_non_local_sum(sum_data(desc, inv_h2), prm);
       if (prm.two_stage) {
         const double h2 = prm.second_stage_h_factor * h;
@@ -579,8 +589,7 @@ private:
       // the fallback smooths noise; about 0 on clean input, which keeps the samples: exact on a
       // sphere). (sigma_sample, the residual to S_t1, is 2.4-6 times smaller than the noise.)
       const double sp = S.average_spacing();
-      const double t0 = coarse.scale();
-      const double cell = tf * (prm.coarse_cell ? prm.coarse_cell->resolve(sp) / t0 : 1 / NLPSS::Parameters::default_coarse_cells_per_t0);
+      const double cell = cell_side(prm, sp, tf);
       if (!cell_of.empty() && cell >= sp && cell <= 2 * fallback_selection.prediction_rms) {
         try {
           auto reps = PSS_sample_set_3::cell_representatives(S, cell);

@@ -48,6 +48,18 @@ public:
   template <class F>
   void for_each_within(const Vector3& c, F&& f) const
   {
+    for_each_entry_within(c, [&](std::uint32_t e) { f(m_id[e]); });
+  }
+
+  /// The grid's entries (one per sample, cube by cube) and the sample of entry e: per-sample
+  /// data stored by entry is read in the order the searches visit it.
+  std::size_t entries() const { return m_id.size(); }
+  std::uint32_t sample(std::uint32_t e) const { return m_id[e]; }
+
+  /// Calls f(e) for every entry e whose sample lies strictly within r of c.
+  template <class F>
+  void for_each_entry_within(const Vector3& c, F&& f) const
+  {
     if (m_keys.empty()) return;
     const double r2 = m_r * m_r;
     std::uint64_t lo[3], hi[3];
@@ -62,7 +74,7 @@ public:
         while (k_end < m_keys.size() && m_keys[k_end] <= k1) ++k_end;
         for (std::uint32_t e = m_begin[k]; e < m_begin[k_end]; ++e) {
           const double dx = m_x[e] - c.x(), dy = m_y[e] - c.y(), dz = m_z[e] - c.z();
-          if (dx * dx + dy * dy + dz * dz < r2) f(m_id[e]);
+          if (dx * dx + dy * dy + dz * dz < r2) f(e);
         }
       }
   }

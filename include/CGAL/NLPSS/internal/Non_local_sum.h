@@ -77,6 +77,9 @@ struct Sum_data
   double exclusion = 0;
   double inv_h2 = 1;                 // 1 / h^2 of eq. (9)
   const double* values = nullptr;    // the values the sums average (stage two)
+  // The samples by cubes of the exclusion radius (shared by the sums of both stages; needed by
+  // the clustered sum where exclusion > 0).
+  std::shared_ptr<const Fixed_radius_grid> exclusion_grid;
   const float* column(int k) const { return descriptors->data() + std::size_t(k) * N; }
   // The seed of a query's systematic samples: a hash of the sample nearest to the base point
   // c, so that the result is the same for a rotated, scaled or translated copy of the samples.
@@ -361,10 +364,20 @@ public:
       std::copy_n(&Y[std::size_t(m_order[t]) * P], P, &m_rows[t * m_PP]);
       m_position[m_order[t]] = std::uint32_t(t);
     }
-    if (m.exclusion > 0) m_exclusion_grid = Fixed_radius_grid(*m.samples, m.exclusion);
-    m_leaf_of.resize(N);
+    m_leaf_at.resize(N);
     for (std::size_t l = 0; l + 1 < m_leaf_begin.size(); ++l)
-      for (std::uint32_t t = m_leaf_begin[l]; t < m_leaf_begin[l + 1]; ++t) m_leaf_of[m_order[t]] = std::uint32_t(l);
+      for (std::uint32_t t = m_leaf_begin[l]; t < m_leaf_begin[l + 1]; ++t) m_leaf_at[t] = std::uint32_t(l);
+    if (m.exclusion > 0) {
+      if (!m.exclusion_grid) throw Invalid_parameter("the clustered sum needs the exclusion grid");
+      // The leaf and position of every sample in the grid's order: the exclusion balls read
+      // them in sequence (looked up by sample, the random accesses were most of their cost).
+      const Fixed_radius_grid& g = *m.exclusion_grid;
+      m_exclusion_entry.resize(g.entries());
+      for (std::uint32_t e = 0; e < g.entries(); ++e) {
+        const std::uint32_t t = m_position[g.sample(e)];
+        m_exclusion_entry[e] = {m_leaf_at[t], t};
+      }
+    }
     m_value_sum.assign(m_nodes.size(), 0.0);
     if (m.values) {
       m_tree_values.resize(N);
@@ -688,7 +701,7 @@ private:
         std::fill(leaf_state.begin() + nd.first_leaf, leaf_state.begin() + nd.last_leaf, set ? std::int32_t(h) : -1);
       }
       for (const auto& r : plan.ranges) {
-        leaf_state[m_leaf_of[m_order[r.begin]]] = set ? -2 : -1;
+        leaf_state[m_leaf_at[r.begin]] = set ? -2 : -1;
         for (std::uint32_t t = r.begin; t < r.end; ++t) slot[t] = set ? std::int32_t(r.offset + (t - r.begin)) : -1;
       }
     };
@@ -696,15 +709,19 @@ private:
     // Per query: the positions in its ball that lie in whole nodes, with the node's index.
     thread_local std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> excluded;
     excluded.resize(n);
+    const std::int32_t* states = leaf_state.data();
+    const std::int32_t* slots = slot.data();
+    const Exclusion_entry* entry = m_exclusion_entry.data();
     for (std::size_t a = 0; a < n; ++a) {
       excluded[a].clear();
       if (!(m.exclusion > 0)) continue;
-      m_exclusion_grid.for_each_within(c[a], [&](std::uint32_t j) {
-        const std::int32_t state = leaf_state[m_leaf_of[j]];
+      auto& ex = excluded[a];
+      m.exclusion_grid->for_each_entry_within(c[a], [&](std::uint32_t e) {
+        const std::int32_t state = states[entry[e].leaf];
         if (state == -1) return;
-        const std::uint32_t t = m_position[j];
-        if (state >= 0) excluded[a].emplace_back(t, std::uint32_t(state));
-        else if (slot[t] >= 0) D(Eigen::Index(a), slot[t]) = 0;
+        const std::uint32_t t = entry[e].position;
+        if (state >= 0) ex.emplace_back(t, std::uint32_t(state));
+        else if (slots[t] >= 0) D(Eigen::Index(a), slots[t]) = 0;
       });
     }
     mark(false);
@@ -776,8 +793,9 @@ private:
   std::vector<float> m_mu, m_a, m_s2;   // per node: mean, 1 / (H + 2 s_k^2), s_k^2 (padded, 0)
   std::vector<double> m_value_sum;      // per node: the sum of its members' values
   std::vector<std::uint32_t> m_position;  // the position in tree order of every sample
-  std::vector<std::uint32_t> m_leaf_of;   // the leaf of every sample
-  Fixed_radius_grid m_exclusion_grid;     // the exclusion balls
+  std::vector<std::uint32_t> m_leaf_at;   // the leaf of every position
+  struct Exclusion_entry { std::uint32_t leaf, position; };
+  std::vector<Exclusion_entry> m_exclusion_entry;  // per entry of the exclusion grid
   std::vector<double> m_tree_values;      // the values in tree order
 };
 
