@@ -4,24 +4,27 @@
 # of the local models / CGAL smoothers at their best swept parameters (nlpss_accuracy, one
 # invocation per case), NLPSS throughput versus N with 1 and 2 threads and peak memory, then
 # the plots (scripts/plot_bench.py).
-#   scripts/bench.sh [--quick] [--large] [--resume] [--no-render]
+#   scripts/bench.sh [--quick] [--large] [--resume] [--no-render] [--speed]
 #     --quick  20k samples, 4 cases, 5 methods + NLPSS (2 t0) (under 15 minutes on 2 cores)
 #     --large  adds the paper's 173k and 413k sizes to the throughput runs (about 30 minutes more)
 #     --resume continue an interrupted run in the same output directory: skips the throughput
 #              rows already in throughput.csv and the accuracy cases listed in cases_done.txt
 #     --no-render  no renderings at the end (scripts/render_cases.sh builds the driver, meshes 15 sets)
+#     --speed  only the throughput and meshing tables (no accuracy cases, plots or renderings;
+#              with --large about 15 minutes on the idle 2-core machine)
 # Environment: NLPSS_BUILD_DIR (default build-bench), NLPSS_BENCH_OUT (default bench-output),
 # NLPSS_DATA (default ../shared/data).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-QUICK=0; LARGE=0; RESUME=0; RENDER=1
+QUICK=0; LARGE=0; RESUME=0; RENDER=1; SPEED=0
 for a in "$@"; do
   case "$a" in
     --quick) QUICK=1 ;;
     --large) LARGE=1 ;;
     --resume) RESUME=1 ;;
     --no-render) RENDER=0 ;;
-    *) echo "usage: $0 [--quick] [--large] [--resume] [--no-render]" >&2; exit 2 ;;
+    --speed) SPEED=1 ;;
+    *) echo "usage: $0 [--quick] [--large] [--resume] [--no-render] [--speed]" >&2; exit 2 ;;
   esac
 done
 BUILD=${NLPSS_BUILD_DIR:-build-bench}
@@ -44,7 +47,7 @@ T_START=$(date +%s)
 {
   [ $RESUME = 1 ] && echo "resumed:"
   echo "commit $(git rev-parse --short HEAD)$(git diff --quiet HEAD -- include test/Non_local_point_set_surface_3/include benchmark/Non_local_point_set_surface_3/nlpss_accuracy.cpp || echo ' (with local changes)')"
-  echo "started $(date -u '+%Y-%m-%d %H:%M UTC') mode $([ $QUICK = 1 ] && echo quick || echo full)$([ $LARGE = 1 ] && echo ' large')"
+  echo "started $(date -u '+%Y-%m-%d %H:%M UTC') mode $([ $QUICK = 1 ] && echo quick || echo full)$([ $LARGE = 1 ] && echo ' large')$([ $SPEED = 1 ] && echo ' speed')"
   echo "cpus $(nproc), load $(cut -d' ' -f1-3 /proc/loadavg)"
 } >>"$OUT/run_info.txt"
 
@@ -92,29 +95,33 @@ fi
 if [ $LARGE = 1 ]; then THREADS_SIZES+=("2 173000" "2 413000"); MESH_SIZES+=(173000 413000); fi
 
 # ---- throughput (before accuracy, whose last cases are the least important): whole-set NLPSS
-# filtering (indexed and exact sums), local APSS at t1 = 3 s and t0 = 15 s ----
+# filtering (defaults and exact sums), local APSS at t1 = 3 s and t0 = 15 s: time, the peak
+# memory of the run (nlpss_accuracy's `# peak_kib` lines: without the ground truth) and the
+# RMS of the filtered samples to the truth (absolute) and the bounding box diagonal ----
 TP_CSV="$OUT/throughput.csv"
 # On --resume, sizes already in throughput.csv are skipped (so --resume --large adds the large ones).
 if [ $RESUME = 0 ] || [ ! -s "$TP_CSV" ]; then
-  echo "method,threads,N,build_s,sum_s,total_s,projections_per_s,peak_kib" >"$TP_CSV"; fi
+  echo "method,threads,N,build_s,sum_s,total_s,projections_per_s,peak_kib,sample_rms,bbox_diagonal" >"$TP_CSV"; fi
 for ts in "${THREADS_SIZES[@]+"${THREADS_SIZES[@]}"}"; do
   read -r th n variant <<<"$ts"
   method=nlpss; keys=""
   if [ "${variant:-}" = exact ]; then method=nlpss_exact; keys="exact=1"; fi
   if grep -q "^$method,$th,$n," "$TP_CSV"; then echo "== throughput $method N=$n threads=$th: done already"; continue; fi
   echo "== throughput $method N=$n threads=$th ($(date -u +%H:%M:%S))"
-  /usr/bin/time -f "%M" -o "$OUT/time.tmp" "$ACC" dimpled_sphere "$n" 0.5 methods=nlpss $keys eval=0 threads="$th" >"$OUT/tp.tmp"
-  peak=$(tail -1 "$OUT/time.tmp")
+  "$ACC" dimpled_sphere "$n" 0.5 methods=nlpss $keys threads="$th" >"$OUT/tp.tmp"
   # params column: build=B;sum=S, seconds column: total
-  awk -F, -v m="$method" -v th="$th" -v n="$n" -v peak="$peak" '$2=="nlpss" && $3=="best" {
-      split($4, a, /[=;]/); printf "%s,%s,%s,%s,%s,%s,%.1f,%s\n", m, th, n, a[2], a[4], $8, n / $8, peak }' "$OUT/tp.tmp" | tee -a "$TP_CSV"
+  awk -F, -v m="$method" -v th="$th" -v n="$n" '/^# .*bbox diagonal/ { sub(/.*bbox diagonal /, "", $1); diag = $1 }
+      $1=="# peak_kib" && $2=="nlpss" { peak = $4 }
+      $2=="nlpss" && $3=="best" { split($4, a, /[=;]/); row = sprintf("%s,%s,%s,%s,%s,%s,%.1f", m, th, n, a[2], a[4], $8, n / $8); rms = $5 }
+      END { printf "%s,%s,%s,%s\n", row, peak, rms, diag }' "$OUT/tp.tmp" | tee -a "$TP_CSV"
   [ $method = nlpss ] || continue
-  /usr/bin/time -f "%M" -o "$OUT/time.tmp" "$ACC" dimpled_sphere "$n" 0.5 methods=apss scales=3,15 eval=0 threads="$th" >"$OUT/tp.tmp"
-  peak=$(tail -1 "$OUT/time.tmp")
-  awk -F, -v th="$th" -v n="$n" -v peak="$peak" '$2=="apss" && $3=="sweep" {
-      sub(/t=/, "", $4); printf "apss_t%s,%s,%s,,%s,%s,%.1f,%s\n", $4, th, n, $8, $8, n / $8, peak }' "$OUT/tp.tmp" | tee -a "$TP_CSV"
+  "$ACC" dimpled_sphere "$n" 0.5 methods=apss scales=3,15 threads="$th" >"$OUT/tp.tmp"
+  awk -F, -v th="$th" -v n="$n" '/^# .*bbox diagonal/ { sub(/.*bbox diagonal /, "", $1); diag = $1 }
+      $2=="apss" && $3=="sweep" { sub(/t=/, "", $4); row[$4] = sprintf("apss_t%s,%s,%s,,%s,%s,%.1f", $4, th, n, $8, $8, n / $8); rms[$4] = $5 }
+      $1=="# peak_kib" && $2=="apss" { sub(/t=/, "", $3); peak[$3] = $4 }
+      END { for (t in row) printf "%s,%s,%s,%s\n", row[t], peak[t], rms[t], diag }' "$OUT/tp.tmp" | sort -t, -k1,1V | tee -a "$TP_CSV"
 done
-rm -f "$OUT/time.tmp" "$OUT/tp.tmp"
+rm -f "$OUT/tp.tmp"
 
 # ---- meshing: Poisson (CGAL's defaults) on the raw points, NLPSS as `nlpss reconstruct` meshes it
 # (Mesh_3, interpolated evaluation, default criteria); mesh RMS over 50 000 points on the faces ----
@@ -135,6 +142,12 @@ for n in "${MESH_SIZES[@]}"; do
   done
 done
 rm -f "$OUT/time.tmp" "$OUT/mesh.tmp"
+if [ $SPEED = 1 ]; then
+  echo "wall $(( $(date +%s) - T_START )) s, finished $(date -u '+%H:%M UTC')" >>"$OUT/run_info.txt"
+  cat "$OUT/run_info.txt"
+  echo "== wrote $OUT/throughput.csv and $OUT/meshing.csv"
+  exit 0
+fi
 
 # ---- accuracy ----
 ACC_CSV="$OUT/accuracy.csv"

@@ -206,14 +206,16 @@ if tp:
     plt.savefig(f"{out}/bench_throughput.png", dpi=80)
     plt.close()
     lines.append("### Throughput (dimpled sphere, sigma 0.5 %; whole-set filtering, construction included)\n")
-    lines.append("| method | threads | N | build (s) | sum (s) | total (s) | projections/s | peak memory (MiB) |")
-    lines.append("|---|---|---|---|---|---|---|---|")
+    lines.append("| method | threads | N | build (s) | sum (s) | total (s) | projections/s | peak memory (MiB) | sample RMS (% of diagonal) |")
+    lines.append("|---|---|---|---|---|---|---|---|---|")
     for r in tp:
-        meth = {"nlpss": "NLPSS (indexed sum)", "nlpss_exact": "NLPSS (exact sum)"}.get(
+        meth = {"nlpss": "NLPSS (defaults)", "nlpss_exact": "NLPSS (exact sum)"}.get(
             r["method"], r["method"].replace("apss_t", "local APSS t = ") + " s")
+        rms = r.get("sample_rms") or ""
+        rms = f"{100 * float(rms) / float(r['bbox_diagonal']):.4f}" if rms and r.get("bbox_diagonal") else ""
         lines.append(f"| {meth} "
                      f"| {r['threads']} | {r['N']} | {r['build_s']} | {r['sum_s']} | {r['total_s']} "
-                     f"| {float(r['projections_per_s']):.0f} | {int(r['peak_kib']) / 1024:.0f} |")
+                     f"| {float(r['projections_per_s']):.0f} | {int(r['peak_kib'] or 0) / 1024:.0f} | {rms} |")
     lines.append("")
 
 open(f"{out}/tables.md", "w").write("\n".join(lines) + "\n")

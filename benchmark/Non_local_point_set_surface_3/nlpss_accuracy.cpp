@@ -8,6 +8,9 @@
 // surface; missing file: message on stderr and exit code 3).
 // Output: lines starting with '#' are comments; every other line is CSV with the columns
 //   case,method,role,params,rms,p95,normal_deg,seconds,rms_edges
+// After every row of a method run the comment `# peak_kib,METHOD,PARAMS,KIB`: the process's
+// peak resident memory during that run without the ground truth (Linux; the truth's AABB tree
+// is built for the first evaluation, and its share is not counted), 0 where not measured.
 // role: input (the noisy samples), sweep (one setting of a sweep), best (the best sweep
 // setting by RMS, or the single run of a method without sweep). Distances are absolute (the
 // case name gives the bbox diagonal); normal_deg is the mean unoriented angle between the
@@ -129,7 +132,38 @@ Metrics evaluate(const Ground_truth* gt, const Point_list& pts)
   return r;
 }
 
-struct Row { std::string method, params; Metrics m; double seconds; };
+struct Row { std::string method, params; Metrics m; double seconds; long peak_kib = 0; };
+
+// A field of /proc/self/status in KiB (VmRSS, VmHWM), 0 where not available.
+long status_kib(const char* field)
+{
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  const std::string key = std::string(field) + ":";
+  while (std::getline(in, line))
+    if (line.rfind(key, 0) == 0) return std::atol(line.c_str() + key.size());
+  return 0;
+}
+
+// The peak resident memory of a run: the kernel's high-water mark is reset to the current
+// size at the start (clear_refs 5), read at the end; `excluded_kib` (the ground truth, built
+// before the run) is subtracted.
+class Peak_meter
+{
+public:
+  explicit Peak_meter(long excluded_kib = 0) : m_excluded(excluded_kib)
+  {
+    std::ofstream reset("/proc/self/clear_refs");
+    reset << "5";
+    reset.close();
+    m_ok = bool(reset);
+  }
+  long peak_kib() const { return m_ok ? (std::max)(0L, status_kib("VmHWM") - m_excluded) : 0; }
+
+private:
+  long m_excluded;
+  bool m_ok = false;
+};
 
 struct Report
 {
@@ -138,6 +172,7 @@ struct Report
   {
     std::printf("%s,%s,%s,%s,%.6g,%.6g,%.4g,%.4g,%s\n", case_name.c_str(), r.method.c_str(), role.c_str(), r.params.c_str(),
                 r.m.rms, r.m.p95, r.m.normal_deg, r.seconds, r.m.rms_edges < 0 ? "" : fmt("%.6g", r.m.rms_edges).c_str());
+    if (role != "input") std::printf("# peak_kib,%s,%s,%ld\n", r.method.c_str(), r.params.c_str(), r.peak_kib);
     std::fflush(stdout);
   }
   // Prints the sweep lines, then the best by RMS.
@@ -211,9 +246,14 @@ static int run(int argc, char** argv)
   // The ground truth (AABB tree) is built after NLPSS so that eval=0 runs measure NLPSS's
   // own peak memory; metrics of NLPSS are computed once it exists.
   std::unique_ptr<Ground_truth> gt;
+  long truth_kib = 0;  // the resident memory the ground truth added
   auto truth = [&]() -> const Ground_truth* {
     if (num("eval", 1) == 0) return nullptr;
-    if (!gt) gt = std::make_unique<Ground_truth>(mesh);
+    if (!gt) {
+      const long before = status_kib("VmRSS");
+      gt = std::make_unique<Ground_truth>(mesh);
+      truth_kib = status_kib("VmRSS") - before;
+    }
     return gt.get();
   };
   std::printf("# %s: bbox diagonal %.6g, spacing %.6g, %s\n", rep.case_name.c_str(), diag, samples->average_spacing(),
@@ -227,6 +267,7 @@ static int run(int argc, char** argv)
   // ---- NLPSS: whole-set filtering (project_sample of every sample) ----
   std::vector<Row> nl_rows;
   auto run_nlpss = [&](const char* name, const CGAL::NLPSS::Parameters& prm) {
+    const Peak_meter meter(truth_kib);
     const auto t_start = Clock::now();
     CGAL::Non_local_point_set_surface_3<K> nl(samples, prm);
     const double build = seconds_since(t_start);
@@ -266,7 +307,7 @@ static int run(int argc, char** argv)
       }
       std::printf("# weights: effective count %.1f, share beyond t0 %.3f\n", keff / cnt, far / cnt);
     }
-    nl_rows.push_back({name, "build=" + fmt("%.3g", build) + ";sum=" + fmt("%.3g", sum), Metrics(), total});
+    nl_rows.push_back({name, "build=" + fmt("%.3g", build) + ";sum=" + fmt("%.3g", sum), Metrics(), total, meter.peak_kib()});
     return p;
   };
   std::vector<Point_list> nl_out;
@@ -358,11 +399,13 @@ static int run(int argc, char** argv)
     if (!methods.count(name)) return;
     std::vector<Row> rows;
     for (double t : scales) {
+      const Peak_meter meter(truth_kib);
       const auto t_start = Clock::now();
       Point_list p = pts;
       CGAL::project_onto_point_set_surface<CGAL::Parallel_tag>(p, make(Length::spacings(t)), np());
       const double s = seconds_since(t_start);
-      rows.push_back({name, "t=" + fmt("%g", t), evaluate(truth(), p), s});
+      const long peak = meter.peak_kib();
+      rows.push_back({name, "t=" + fmt("%g", t), evaluate(truth(), p), s, peak});
     }
     rep.sweep(rows);
   };
