@@ -155,13 +155,10 @@ public:
   }
 
   /*!
-  The cell representatives of `S`: the samples binned in the cubes of side `cell` (and in a
-  cube by the side their normal faces, against the normal of its first sample, so that the two
-  sides of a thin structure stay apart), each bin replaced by the mean of its positions and
-  normals with the number of its samples as its mass (the models weigh a sample's kernel by its
-  mass). (Binned by the axis and sign of the normal's largest coordinate instead, estimated
-  normals near a diagonal split one sheet's cube in two or three: 40 % more representatives
-  with jet normals at 50 000 samples.) A
+  The cell representatives of `S`: the samples binned in the cubes of side `cell` (and by the
+  axis and sign of their normal's largest coordinate, so that the two sides of a thin
+  structure stay apart), each bin replaced by the mean of its positions and normals with the
+  number of its samples as its mass (the models weigh a sample's kernel by its mass). A
   surface of scale t >> `cell` over them is the surface over `S` with t^2 / cell^2 fewer
   neighbours per fit. If given, `cell_of[i]` gets the representative of sample i and
   `normal_sums` the sum of every cell's normals (before normalisation): what a fit needs to
@@ -171,21 +168,16 @@ public:
                                                                       std::vector<std::uint32_t>* cell_of = nullptr,
                                                                       std::vector<Vector3>* normal_sums = nullptr)
   {
+    struct Bin { Vector3 p = Vector3::Zero(), n = Vector3::Zero(); double count = 0; std::size_t first = 0; };
     std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(S.size());
     for (std::size_t i = 0; i < S.size(); ++i) {
       const Vector3 c = (S.point(i) - S.bbox_min()) / cell;
+      const Vector3& n = S.normal(i);
+      int axis = 0;
+      for (int a = 1; a < 3; ++a) if (std::abs(n[a]) > std::abs(n[axis])) axis = a;
+      const std::uint64_t side = std::uint64_t(2 * axis + (n[axis] < 0 ? 1 : 0));
       const std::uint64_t x = std::uint64_t(c.x()) & 0xfffff, y = std::uint64_t(c.y()) & 0xfffff, z = std::uint64_t(c.z()) & 0xfffff;
-      keys[i] = {(((x << 20 | y) << 20 | z) << 3), std::uint32_t(i)};
-    }
-    std::sort(keys.begin(), keys.end());
-    // Within a cube, the samples facing away from the normal of its first sample (by index)
-    // apart. NLPSS bins its spatially ordered copy: the bins do not depend on the input order.
-    for (std::size_t a = 0; a < keys.size();) {
-      std::size_t b = a;
-      const Vector3& ref = S.normal(keys[a].second);
-      for (; b < keys.size() && keys[b].first == keys[a].first; ++b) {}
-      for (std::size_t k = a; k < b; ++k) keys[k].first |= S.normal(keys[k].second).dot(ref) < 0 ? 1 : 0;
-      a = b;
+      keys[i] = {(((x << 20 | y) << 20 | z) << 3) | side, std::uint32_t(i)};
     }
     std::sort(keys.begin(), keys.end());
     std::vector<Vector3> p, n;

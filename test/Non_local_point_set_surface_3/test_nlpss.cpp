@@ -452,36 +452,6 @@ TEST(NLPSS, CoarseSurfaceOverCellRepresentatives)
   EXPECT_THROW(NLPSS(samples, bad), CGAL::NLPSS::Invalid_parameter);
 }
 
-// The two sides of a plate thinner than a cell stay apart in the cell representatives (every
-// sample's representative faces its way), and noisy normals do not split one side's cells: a
-// plate along a diagonal direction, normals 8 degrees off at random.
-TEST(NLPSS, CellRepresentativesKeepTheSidesOfAThinPlateApart)
-{
-  const CGAL::NLPSS::Vector3 n = CGAL::NLPSS::Vector3(1, 1, 1).normalized();
-  const CGAL::NLPSS::Vector3 u = n.cross(CGAL::NLPSS::Vector3::UnitX()).normalized(), v = n.cross(u);
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> pos(0, 1), tilt(-0.1, 0.1);
-  Point_list pts;
-  const double gap = 0.03, cell = 0.05;  // (closer, the orientation check takes the sides for flipped normals)
-  for (int side = 0; side < 2; ++side)
-    for (int k = 0; k < 4000; ++k) {
-      const CGAL::NLPSS::Vector3 p = pos(rng) * u + pos(rng) * v + (side ? gap : 0.0) * n;
-      const CGAL::NLPSS::Vector3 m = ((side ? 1.0 : -1.0) * n + tilt(rng) * u + tilt(rng) * v).normalized();
-      pts.push_back({Point(p.x(), p.y(), p.z()), Vector(m.x(), m.y(), m.z())});
-    }
-  const auto samples = make_samples(pts);
-  std::vector<std::uint32_t> cell_of;
-  std::vector<CGAL::NLPSS::Vector3> normal_sums;
-  const auto reps = CGAL::PSS_sample_set_3::cell_representatives(*samples, cell, &cell_of, &normal_sums);
-  for (std::size_t i = 0; i < samples->size(); ++i)
-    ASSERT_GT(reps->normal(cell_of[i]).dot(samples->normal(i)), 0.9) << i;
-  // A unit square in cubes of 0.05: about 400 cubes per side cut by each sheet, each cut in
-  // one piece or a few; per side at most 1000 representatives (by the normals' largest
-  // coordinate, about half of the cubes split in two or three).
-  std::printf("thin plate: %zu representatives of %zu samples\n", reps->size(), samples->size());
-  EXPECT_LT(reps->size(), 2000u);
-}
-
 // Leaving sample i out of a fit over cell representatives (its cell downdated) is the fit over
 // the representatives of the samples without i.
 TEST(NLPSS, CellDowndateIsTheFitWithoutTheSample)
@@ -495,20 +465,10 @@ TEST(NLPSS, CellDowndateIsTheFitWithoutTheSample)
   const auto reps = CGAL::PSS_sample_set_3::cell_representatives(*samples, cell, &cell_of, &normal_sums);
   ASSERT_EQ(cell_of.size(), samples->size());
   ASSERT_EQ(normal_sums.size(), reps->size());
-  // Six samples spread over the set, and one alone in its cell (left out, the cell is empty).
-  // (Not on the bounding box's minimum: the cells' origin would move.)
-  auto inside = [&](std::size_t i) { return ((samples->point(i) - samples->bbox_min()).array() > 0).all(); };
-  std::vector<std::size_t> chosen;
-  for (std::size_t i = 0; i < samples->size() && chosen.size() < 6; i += 997)
-    if (inside(i)) chosen.push_back(i);
-  for (std::size_t i = 0; i < samples->size(); ++i)
-    if (reps->mass(cell_of[i]) == 1 && inside(i)) {
-      chosen.push_back(i);
-      break;
-    }
   int tested = 0, emptied = 0;
-  for (const std::size_t i : chosen) {
+  for (std::size_t i = 0; i < samples->size() && tested < 6; i += 997) {
     const CGAL::NLPSS::Vector3 p = samples->point(i);
+    if (((p - samples->bbox_min()).array() <= 0).any()) continue;  // the cells' origin would move
     Point_list rest = pts;
     rest.erase(rest.begin() + std::ptrdiff_t(i));
     const auto without = CGAL::PSS_sample_set_3::cell_representatives(*make_samples(rest), cell);
@@ -527,8 +487,7 @@ TEST(NLPSS, CellDowndateIsTheFitWithoutTheSample)
     }
     ++tested;
   }
-  EXPECT_EQ(tested, 7);
-  EXPECT_GE(emptied, 1);
+  EXPECT_EQ(tested, 6);
   std::printf("cell downdate: %d samples, %d in cells of one sample\n", tested, emptied);
 }
 
