@@ -465,10 +465,20 @@ TEST(NLPSS, CellDowndateIsTheFitWithoutTheSample)
   const auto reps = CGAL::PSS_sample_set_3::cell_representatives(*samples, cell, &cell_of, &normal_sums);
   ASSERT_EQ(cell_of.size(), samples->size());
   ASSERT_EQ(normal_sums.size(), reps->size());
+  // Six samples spread over the set, and one alone in its cell (left out, the cell is empty),
+  // not on the bounding box's minimum (the cells' origin would move).
+  auto inside = [&](std::size_t i) { return ((samples->point(i) - samples->bbox_min()).array() > 0).all(); };
+  std::vector<std::size_t> chosen;
+  for (std::size_t i = 0; i < samples->size() && chosen.size() < 6; i += 997)
+    if (inside(i)) chosen.push_back(i);
+  for (std::size_t i = 0; i < samples->size(); ++i)
+    if (reps->mass(cell_of[i]) == 1 && inside(i)) {
+      chosen.push_back(i);
+      break;
+    }
   int tested = 0, emptied = 0;
-  for (std::size_t i = 0; i < samples->size() && tested < 6; i += 997) {
+  for (const std::size_t i : chosen) {
     const CGAL::NLPSS::Vector3 p = samples->point(i);
-    if (((p - samples->bbox_min()).array() <= 0).any()) continue;  // the cells' origin would move
     Point_list rest = pts;
     rest.erase(rest.begin() + std::ptrdiff_t(i));
     const auto without = CGAL::PSS_sample_set_3::cell_representatives(*make_samples(rest), cell);
@@ -487,7 +497,8 @@ TEST(NLPSS, CellDowndateIsTheFitWithoutTheSample)
     }
     ++tested;
   }
-  EXPECT_EQ(tested, 6);
+  EXPECT_EQ(tested, 7);
+  EXPECT_GE(emptied, 1);
   std::printf("cell downdate: %d samples, %d in cells of one sample\n", tested, emptied);
 }
 
