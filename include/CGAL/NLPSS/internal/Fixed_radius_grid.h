@@ -44,13 +44,6 @@ public:
     m_begin.push_back(std::uint32_t(N));
   }
 
-  /// Calls f(i) for every sample i with |p_i - c|^2 < r^2, cube by cube.
-  template <class F>
-  void for_each_within(const Vector3& c, F&& f) const
-  {
-    for_each_entry_within(c, [&](std::uint32_t e) { f(m_id[e]); });
-  }
-
   /// The grid's entries (one per sample, cube by cube) and the sample of entry e: per-sample
   /// data stored by entry is read in the order the searches visit it.
   std::size_t entries() const { return m_id.size(); }
