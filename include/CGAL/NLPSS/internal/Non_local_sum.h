@@ -301,7 +301,11 @@ private:
 // Gaussian weight under a Gaussian model of the node, times its size:
 //   E[exp(-||q - y||^2 / H)] = prod_k (1 + 2 s_k^2 / H)^(-1/2) exp(-sum_k (q_k - mu_k)^2 / (H + 2 s_k^2)),
 // H = h^2 (2n+1)^2. From the root, the node of largest estimated weight is split into its
-// children, at most max_refinements times. The leaves of largest estimated weight are then
+// children, at most max_refinements times (768: where the weights are flat, at sigma 1 %, a
+// coarse frontier leaves large nodes whose members' weights differ by orders of magnitude,
+// and their systematic sample is then as noisy as a few dozen members; 192 splits gave the
+// studded plane at 50k, sigma 1 %, +1.33 % RMS against the exact sum, 768 -0.02 %, and
+// -2.2 % at 413k, for 10-13 % more construction time). The leaves of largest estimated weight are then
 // summed exactly (exact_share of the estimate, at most max_exact_members samples). A node
 // over which the weight hardly varies (the standard deviation of the log-weight under the
 // model below max_log_weight_spread) is taken whole: its modelled weight times the sums of its
@@ -324,7 +328,7 @@ public:
   static constexpr std::size_t leaf_size = 64;
   static constexpr double exact_share = 0.9;
   static constexpr std::size_t max_exact_members = 3072;
-  static constexpr std::size_t max_refinements = 192;
+  static constexpr std::size_t max_refinements = 768;
   static constexpr std::size_t sampled_members = 4096;
 
   explicit Clustered_sum(const Sum_data& d) : Non_local_sum(d), m_H(double(d.P) / d.inv_h2)
