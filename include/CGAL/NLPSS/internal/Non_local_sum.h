@@ -305,7 +305,7 @@ private:
 // coarse frontier leaves large nodes whose members' weights differ by orders of magnitude,
 // and their systematic sample is then as noisy as a few dozen members; 192 splits gave the
 // studded plane at 50k, sigma 1 %, +1.33 % RMS against the exact sum, 768 -0.02 %, and
-// -2.2 % at 413k, for 10-13 % more construction time). The leaves of largest estimated weight are then
+// -2.2 % at 413k, for 7-13 % more construction time). The leaves of largest estimated weight are then
 // summed exactly (exact_share of the estimate, at most max_exact_members samples). A node
 // over which the weight hardly varies (the standard deviation of the log-weight under the
 // model below max_log_weight_spread) is taken whole: its modelled weight times the sums of its
