@@ -27,6 +27,7 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 
 using namespace nlpss_test;
 using CGAL::NLPSS::Length;
@@ -509,6 +510,37 @@ TEST(Reconstruction, Mesh3SeededOnTheDataMeshesAShapeWithThinParts)
   EXPECT_GE(rep.number_of_vertices, 5000u);
   EXPECT_LE(e.from_truth_max, 0.03);  // no part of the elephant is missing
   EXPECT_LE(e.rms, 0.01);
+}
+
+// Mesh_3 stops on 50 000 noisy samples of the fandisk with "is already inserted on surface";
+// before it reported that, it wrote dump-bug.* to the working directory and crashed there.
+// Either outcome is fine here (the error is CGAL's), as long as a failure is a clear false.
+TEST(Reconstruction, Mesh3RefinementErrorIsReportedWithoutCrashOrFiles)
+{
+  Input in;
+  if (!load_mesh(std::string(NLPSS_SHARED_DATA) + "/cgal/meshes/fandisk.off", in.mesh)) GTEST_SKIP() << "no fandisk.off";
+  in.diag = bbox_diagonal(in.mesh);
+  in.points = sample(in.mesh, 50000, 0.005 * in.diag, 1);
+  in.samples = std::make_shared<const CGAL::PSS_sample_set_3>(in.points, np());
+  CGAL::NLPSS::Parameters prm;
+  prm.evaluation = CGAL::NLPSS::Evaluation::interpolated;
+  const NLPSS_surface nl(in.samples, prm);
+  const auto f = CGAL::make_point_set_surface_implicit_function_3(nl);
+  std::remove("dump-bug.mesh");
+  std::remove("dump-bug.binary.cgal");
+  SM mesh;
+  Reconstruction_report rep;
+  const bool ok = CGAL::point_set_surface_reconstruction_delaunay(
+      f, mesh, NP::facet_radius(4).facet_distance(0.15).error_bound(0.03).mesher(Mesher::mesh_3).report(&rep));
+  std::printf("fandisk 50k Mesh_3: %s (%s)\n", ok ? "meshed" : "failed", rep.message.c_str());
+  EXPECT_FALSE(std::ifstream("dump-bug.mesh").good());
+  EXPECT_FALSE(std::ifstream("dump-bug.binary.cgal").good());
+  if (ok) {
+    expect_closed_manifold(mesh, 2);
+  } else {
+    EXPECT_NE(rep.message.find("the mesher failed (CGAL: "), std::string::npos) << rep.message;
+    EXPECT_EQ(num_faces(mesh), 0u);
+  }
 }
 
 TEST(Reconstruction, Mesh3ParallelRepeatedlyValid)

@@ -53,6 +53,10 @@
 #include <CGAL/Mesh_criteria_3.h>
 #include <CGAL/make_mesh_3.h>
 #include <CGAL/facets_in_complex_3_to_triangle_mesh.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Mesh_3/Dump_c3t3.h>
+
+#include <string>
 
 namespace CGAL {
 namespace NLPSS {
@@ -227,6 +231,22 @@ void mesh_3_output(const C3T3& c3t3, TriangleMesh& mesh)
 
 } // namespace internal
 } // namespace NLPSS
+
+// Before it reports some refinement errors ("is already inserted on surface"), Mesh_3 writes
+// its complex to dump-bug.* in the working directory, and with this domain (CGAL 5.5) the
+// dump itself crashes (a segmentation fault in output_to_medit, measured on 50 000 noisy
+// samples of the fandisk). No file is written: the error reaches the reconstruction, which
+// retries and reports it.
+template <>
+struct Dump_c3t3<NLPSS::internal::Mesh_3_types<Epick, Parallel_if_available_tag>::C3T3, true>
+{
+  template <class C3t3> void dump_c3t3(const C3t3&, const std::string&) const {}
+};
+template <>
+struct Dump_c3t3<NLPSS::internal::Mesh_3_types<Epick, Parallel_if_available_tag>::C3T3, false>
+{
+  template <class C3t3> void dump_c3t3(const C3t3&, const std::string&) const {}
+};
 } // namespace CGAL
 
 #endif // CGAL_NLPSS_INTERNAL_MESHER_COMPATIBILITY_H
