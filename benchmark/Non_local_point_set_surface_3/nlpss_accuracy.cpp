@@ -45,6 +45,16 @@
 //                  est=disp|centre orient=grad|st two=H2FACTOR exact=0|1 sum=exact|indexed|clustered
 //                  K tail dim loo=0|1 cell=C (coarse cell in spacings; 0: S_t0 over the samples)
 //                  excl=L diag=1 tf=T (fallback scale in spacings; default automatic)
+//   holdout=K      after every NLPSS run (nlpss, nlbest): a hold-out score for choosing t0
+//                  (research, doc/benchmarks.md ninth run). The operator is built on the
+//                  samples i % K != 3 at the run's absolute t0 and t1, with their normals
+//                  re-estimated on them alone (jet, 18 neighbours; unless exact_normals=1),
+//                  and every held-out sample is projected onto it. Comment line
+//                  `# holdout,NAME,t0=..,score_fine=..,score_coarse=..,truth=..`: the RMS of
+//                  the held-out samples' residuals along the fine surface's normal at their
+//                  projection and along n^t0, and the RMS distance of their projections to
+//                  the truth (its ground truth is then built before the first run, whose
+//                  peak memory includes it).
 #include <CGAL/APSS_surface_3.h>
 #include <CGAL/HPSS_surface_3.h>
 #include <CGAL/IMLS_surface_3.h>
@@ -54,6 +64,7 @@
 #include <CGAL/point_set_surface_projection.h>
 #include <CGAL/IO/polygon_soup_io.h>
 #include <CGAL/bilateral_smooth_point_set.h>
+#include <CGAL/jet_estimate_normals.h>
 #include <CGAL/jet_smooth_point_set.h>
 #include <nlpss_test_shapes.h>
 #include "pcl_mls.h"
@@ -306,6 +317,41 @@ static int run(int argc, char** argv)
         keff += s1 * s1 / s2; far += sf / s1;
       }
       std::printf("# weights: effective count %.1f, share beyond t0 %.3f\n", keff / cnt, far / cnt);
+    }
+    if (kv.count("holdout")) {
+      const std::size_t Kf = std::size_t(num("holdout", 10));
+      Point_list A, B;
+      for (std::size_t i = 0; i < N; ++i) (i % Kf == 3 ? B : A).push_back(pts[i]);
+      if (!kv.count("exact_normals")) {
+        // The input's jet normals had the held-out samples among their neighbours.
+        std::vector<Vector> before(A.size());
+        for (std::size_t k = 0; k < A.size(); ++k) before[k] = A[k].second;
+        CGAL::jet_estimate_normals<CGAL::Parallel_tag>(A, 18, np());
+        for (std::size_t k = 0; k < A.size(); ++k)
+          if (A[k].second * before[k] < 0) A[k].second = -A[k].second;
+      }
+      CGAL::NLPSS::Parameters pa = prm;
+      const double sp = samples->average_spacing();
+      pa.t0 = Length::absolute(prm.t0.resolve(sp));
+      pa.t1 = Length::absolute(prm.t1.resolve(sp));
+      const CGAL::Non_local_point_set_surface_3<K> nlA(std::make_shared<const CGAL::PSS_sample_set_3>(A, np()), pa);
+      Point_list PB = B;
+      std::vector<double> r_fine(B.size()), r_coarse(B.size());
+      CGAL::NLPSS::internal::parallel_for<CGAL::Parallel_tag>(B.size(), [&](std::size_t a) {
+        const Point& q = B[a].first;
+        const auto pr = nlA.project(CGAL::NLPSS::Vector3(q.x(), q.y(), q.z()));
+        const CGAL::NLPSS::Vector3 d = CGAL::NLPSS::Vector3(q.x(), q.y(), q.z()) - pr.point;
+        r_fine[a] = d.dot(nlA.fine_surface().evaluate(pr.point).normal);
+        r_coarse[a] = d.dot(pr.normal);
+        PB[a] = {Point(pr.point.x(), pr.point.y(), pr.point.z()), Vector(pr.normal.x(), pr.normal.y(), pr.normal.z())};
+      });
+      auto rms = [](const std::vector<double>& r) {
+        double s2 = 0;
+        for (double x : r) s2 += std::isfinite(x) ? x * x : 0.0;
+        return std::sqrt(s2 / double((std::max<std::size_t>)(1, r.size())));
+      };
+      std::printf("# holdout,%s,t0=%.4g,score_fine=%.7g,score_coarse=%.7g,truth=%.7g\n", name, nl.t0() / sp, rms(r_fine),
+                  rms(r_coarse), truth() ? evaluate(truth(), PB).rms : 0.0);
     }
     nl_rows.push_back({name, "build=" + fmt("%.3g", build) + ";sum=" + fmt("%.3g", sum), Metrics(), total, meter.peak_kib()});
     return p;
