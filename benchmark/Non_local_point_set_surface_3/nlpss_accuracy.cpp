@@ -319,7 +319,9 @@ static int run(int argc, char** argv)
       std::printf("# weights: effective count %.1f, share beyond t0 %.3f\n", keff / cnt, far / cnt);
     }
     if (kv.count("holdout")) {
-      const std::size_t Kf = std::size_t(num("holdout", 10));
+      const double kf = num("holdout", 10);
+      if (!(kf >= 2)) throw CGAL::NLPSS::Invalid_parameter("holdout must be at least 2");
+      const std::size_t Kf = std::size_t(kf);
       Point_list A, B;
       for (std::size_t i = 0; i < N; ++i) (i % Kf == 3 ? B : A).push_back(pts[i]);
       if (!kv.count("exact_normals")) {

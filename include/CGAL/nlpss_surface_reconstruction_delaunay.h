@@ -271,7 +271,7 @@ bool mesh_implicit_function(const Function& f, PolygonMesh& out, const NP& np, d
 
   Tmp_mesh tmp;
   const auto t_mesh = std::chrono::steady_clock::now();
-  const double error_bound = rep.error_bound;
+  std::string failure;  // CGAL's message if a mesher stopped with an error
   if (cv.has_seed) CGAL::get_default_random() = CGAL::Random(cv.seed);
   try {
     if (cv.mesher == Mesher::surface_mesher) {
@@ -285,7 +285,7 @@ bool mesh_implicit_function(const Function& f, PolygonMesh& out, const NP& np, d
       // enclosing the function's bounding sphere.
       const double R = std::sqrt(CGAL::squared_distance(inner, bc)) + bR;
       const K::Sphere_3 sm_sphere(inner, R * R);
-      const std::size_t nv = surface_mesher_make_mesh(c2t3, oracle, sm_sphere, error_bound, cv.angle,
+      const std::size_t nv = surface_mesher_make_mesh(c2t3, oracle, sm_sphere, rep.error_bound, cv.angle,
                                                       rep.radius_bound, rep.distance_bound, cv.topology, 20);
       if (nv > 0) surface_mesher_output(c2t3, tmp);
 #else
@@ -310,7 +310,7 @@ bool mesh_implicit_function(const Function& f, PolygonMesh& out, const NP& np, d
         const Vector3 a = S.point(i) - half * S.normal(i), b = S.point(i) + half * S.normal(i);
         seeds.emplace_back(Point(a.x(), a.y(), a.z()), Point(b.x(), b.y(), b.z()));
       }
-      auto domain = make_implicit_mesh_domain<typename Types::Domain>(fn, box, error_bound / half_diag, std::move(seeds));
+      auto domain = make_implicit_mesh_domain<typename Types::Domain>(fn, box, rep.error_bound / half_diag, std::move(seeds));
       const auto criteria = make_facet_criteria<typename Types::Criteria>(cv.angle, rep.radius_bound, rep.distance_bound);
       const auto c3t3 = make_surface_mesh_3<typename Types::C3T3>(domain, criteria, cv.topology, &progress->stop);
       if (!progress->stop.load()) mesh_3_output(c3t3, tmp);
@@ -322,13 +322,14 @@ bool mesh_implicit_function(const Function& f, PolygonMesh& out, const NP& np, d
     // noisy samples of the fandisk with both meshers, and with CGAL's own Poisson on an open
     // plane). Other random initial points and a 4 and 16 times finer bisection failed the
     // same way on the fandisk: reported, not retried.
-    rep.mesh_seconds = since(t_mesh);
-    rep.evaluations = progress->calls.load();
-    rep.message = std::string("the mesher failed (CGAL: ") + (e.message().empty() ? e.what() : e.message().c_str()) + ")";
-    return false;
+    failure = e.message().empty() ? e.what() : e.message();
   }
   rep.mesh_seconds = since(t_mesh);
   rep.evaluations = progress->calls.load();
+  if (!failure.empty()) {
+    rep.message = "the mesher failed (CGAL: " + failure + ")";
+    return false;
+  }
   if (progress->stop.load()) {
     rep.cancelled = true;
     rep.message = "cancelled by the callback";

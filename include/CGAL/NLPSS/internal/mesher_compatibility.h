@@ -236,7 +236,7 @@ void mesh_3_output(const C3T3& c3t3, TriangleMesh& mesh)
 // its complex to dump-bug.* in the working directory, and with this domain (CGAL 5.5) the
 // dump itself crashes (a segmentation fault in output_to_medit, measured on 50 000 noisy
 // samples of the fandisk). No file is written: the error reaches the reconstruction, which
-// retries and reports it.
+// reports it.
 template <>
 struct Dump_c3t3<NLPSS::internal::Mesh_3_types<Epick, Parallel_if_available_tag>::C3T3, true>
 {
