@@ -50,11 +50,14 @@
 //                  samples i % K != 3 at the run's absolute t0 and t1, with their normals
 //                  re-estimated on them alone (jet, 18 neighbours; unless exact_normals=1),
 //                  and every held-out sample is projected onto it. Comment line
-//                  `# holdout,NAME,t0=..,score_fine=..,score_coarse=..,truth=..`: the RMS of
-//                  the held-out samples' residuals along the fine surface's normal at their
-//                  projection and along n^t0, and the RMS distance of their projections to
-//                  the truth (its ground truth is then built before the first run, whose
-//                  peak memory includes it).
+//                  `# holdout,NAME,t0=..,score_fine=..,score_result=..,truth=..,score_plane=..,
+//                  fine_q50=..,fine_q90=..,fine_q99=..`: the RMS of the held-out samples'
+//                  residuals along the fine surface's normal at their projection and along
+//                  the projection's normal (the result surface's), the RMS distance of their
+//                  projections to the truth (its ground truth is then built before the first
+//                  run, whose peak memory includes it), the RMS distance to the plane of the
+//                  16 nearest results of the fitting set, and quantiles of |residual| along
+//                  the fine normal.
 #include <CGAL/APSS_surface_3.h>
 #include <CGAL/HPSS_surface_3.h>
 #include <CGAL/IMLS_surface_3.h>
@@ -338,13 +341,13 @@ static int run(int argc, char** argv)
       pa.t1 = Length::absolute(prm.t1.resolve(sp));
       const CGAL::Non_local_point_set_surface_3<K> nlA(std::make_shared<const CGAL::PSS_sample_set_3>(A, np()), pa);
       Point_list PB = B;
-      std::vector<double> r_fine(B.size()), r_coarse(B.size());
+      std::vector<double> r_fine(B.size()), r_result(B.size());
       CGAL::NLPSS::internal::parallel_for<CGAL::Parallel_tag>(B.size(), [&](std::size_t a) {
         const Point& q = B[a].first;
         const auto pr = nlA.project(CGAL::NLPSS::Vector3(q.x(), q.y(), q.z()));
         const CGAL::NLPSS::Vector3 d = CGAL::NLPSS::Vector3(q.x(), q.y(), q.z()) - pr.point;
         r_fine[a] = d.dot(nlA.fine_surface().evaluate(pr.point).normal);
-        r_coarse[a] = d.dot(pr.normal);
+        r_result[a] = d.dot(pr.normal);
         PB[a] = {Point(pr.point.x(), pr.point.y(), pr.point.z()), Vector(pr.normal.x(), pr.normal.y(), pr.normal.z())};
       });
       auto rms = [](const std::vector<double>& r) {
@@ -352,8 +355,35 @@ static int run(int argc, char** argv)
         for (double x : r) s2 += std::isfinite(x) ? x * x : 0.0;
         return std::sqrt(s2 / double((std::max<std::size_t>)(1, r.size())));
       };
-      std::printf("# holdout,%s,t0=%.4g,score_fine=%.7g,score_coarse=%.7g,truth=%.7g\n", name, nl.t0() / sp, rms(r_fine),
-                  rms(r_coarse), truth() ? evaluate(truth(), PB).rms : 0.0);
+      // The distance to the plane (PCA) of the 16 nearest results of the fitting set.
+      Point_list RA(A.size());
+      for (std::size_t k = 0; k < A.size(); ++k) {
+        const CGAL::NLPSS::Vector3 x = nlA.project_sample(k).point;
+        RA[k] = {Point(x.x(), x.y(), x.z()), Vector(0, 0, 1)};
+      }
+      const CGAL::PSS_sample_set_3 RS(RA, np());
+      std::vector<double> r_plane(B.size());
+      CGAL::NLPSS::internal::parallel_for<CGAL::Parallel_tag>(B.size(), [&](std::size_t a) {
+        const CGAL::NLPSS::Vector3 q(B[a].first.x(), B[a].first.y(), B[a].first.z());
+        thread_local std::vector<CGAL::NLPSS::Neighbor> nb;
+        RS.k_nearest(q, 16, nb);
+        CGAL::NLPSS::Vector3 c = CGAL::NLPSS::Vector3::Zero();
+        for (const auto& x : nb) c += RS.point(x.first);
+        c /= double(nb.size());
+        Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+        for (const auto& x : nb) { const CGAL::NLPSS::Vector3 d = RS.point(x.first) - c; C += d * d.transpose(); }
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(C);
+        r_plane[a] = (q - c).dot(eig.eigenvectors().col(0));
+      });
+      auto quantile = [](std::vector<double> r, double f) {
+        for (double& x : r) x = std::abs(x);
+        std::sort(r.begin(), r.end());
+        return r[std::size_t(f * double(r.size() - 1))];
+      };
+      std::printf("# holdout,%s,t0=%.4g,score_fine=%.7g,score_result=%.7g,truth=%.7g,score_plane=%.7g,fine_q50=%.5g,"
+                  "fine_q90=%.5g,fine_q99=%.5g\n",
+                  name, nl.t0() / sp, rms(r_fine), rms(r_result), truth() ? evaluate(truth(), PB).rms : 0.0, rms(r_plane),
+                  quantile(r_fine, 0.5), quantile(r_fine, 0.9), quantile(r_fine, 0.99));
     }
     nl_rows.push_back({name, "build=" + fmt("%.3g", build) + ";sum=" + fmt("%.3g", sum), Metrics(), total, meter.peak_kib()});
     return p;

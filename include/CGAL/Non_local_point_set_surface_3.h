@@ -6,6 +6,7 @@
 #include <CGAL/APSS_surface_3.h>
 #include <CGAL/NLPSS/Scale_selection.h>
 #include <CGAL/NLPSS/parameters.h>
+#include <CGAL/NLPSS/internal/Height_field_normal.h>
 #include <CGAL/NLPSS/internal/parallel_for.h>
 #include <CGAL/NLPSS/internal/Non_local_sum.h>
 #include <CGAL/NLPSS/internal/Patch_descriptor.h>
@@ -197,7 +198,8 @@ public:
     return r;
   }
 
-  /// Pi_NL(x) = Pi^t0(x) + m_NL(x) n^t0 (eq. 10), blended with the fallback's projection.
+  /// Pi_NL(x) = Pi^t0(x) + m_NL(x) n^t0 (eq. 10), blended with the fallback's projection,
+  /// and the normal of the result surface there (see `project_sample()`).
   NLPSS::PSS_projection project(const Vector3& x) const
   {
     const NLPSS::NLPSS_evaluation e = evaluate_non_local(x);
@@ -212,11 +214,15 @@ public:
       r.point = e.confidence * r.point + (1 - e.confidence) * f.point;
       r.flags |= f.flags;
     }
+    r.normal = NLPSS::internal::height_field_normal(*m->result_grid, r.point, r.normal);
     return r;
   }
 
   /// The result at sample i, computed by the construction (equal to `project(point(i))` with
-  /// `Evaluation::exact`).
+  /// `Evaluation::exact`). Its normal is that of the surface through the results: the slope of
+  /// a quadratic height field fitted to the results within t1 of it, in the frame of n^t0 (or
+  /// of its blend with the fallback's normal). n^t0 alone ignores the relief that the
+  /// displacements put back.
   NLPSS::PSS_projection project_sample(std::size_t user_index) const
   {
     const std::size_t i = m->internal[user_index];
@@ -342,6 +348,7 @@ private:
     std::vector<double> lambda;  // its share in the result
     std::vector<double> fb_value;  // <p_i - Pi^t_f(p_i), n^t_f>
     std::vector<Vector3> result, result_n;  // the result at the samples and its normal
+    std::shared_ptr<const NLPSS::internal::Fixed_radius_grid> result_grid;  // the results, at radius t1
     // Evaluation::interpolated: the coarse primitive at every base point and the height of the
     // result above it, <result_i - Pi^t0(p_i), n^t0>.
     std::vector<NLPSS::internal::Algebraic_sphere> base_fit;
@@ -508,7 +515,7 @@ private:
       }
       // The result at every sample: the non-local mean (eq. 5, 10) blended with the fallback.
       const NLPSS::internal::Non_local_sum& last = prm.two_stage ? *stage2 : *stage1;
-      const double f_sums = f_two + 0.7 * (1 - f_two);
+      const double f_sums = f_two + 0.7 * (1 - f_two), f_blend = f_sums + 0.8 * (1 - f_sums);
       std::vector<NLPSS::Weighted_sum> sums(N);
       if (!NLPSS::internal::parallel_for<ConcurrencyTag>(
               last.block_count(), [&](std::size_t b) { last.block_sums(b, base.data(), sums.data()); },
@@ -536,8 +543,14 @@ private:
               result_n[i] = blend_normals(lambda[i], base_n[i], f.normal);
             }
           },
-          NLPSS::internal::sub_callback(cb, f_sums, 1.0));
+          NLPSS::internal::sub_callback(cb, f_sums, f_blend));
       if (!ok3) throw NLPSS::Operation_cancelled();
+      // The normals of the result surface, at the fine scale: the scale of the relief the patches see.
+      result_grid = std::make_shared<const NLPSS::internal::Fixed_radius_grid>(result, S.bbox_min(), fine.scale());
+      if (!NLPSS::internal::parallel_for<ConcurrencyTag>(
+              N, [&](std::size_t i) { result_n[i] = NLPSS::internal::height_field_normal(*result_grid, result[i], result_n[i]); },
+              NLPSS::internal::sub_callback(cb, f_blend, 1.0)))
+        throw NLPSS::Operation_cancelled();
       if (interpolated) {
         height.resize(N);
         for (std::size_t i = 0; i < N; ++i) height[i] = (result[i] - base[i]).dot(base_n[i]);

@@ -36,14 +36,29 @@ Point_list as_points(const Point_list& base, const std::vector<Vector3>& v)
   for (std::size_t i = 0; i < v.size(); ++i) p[i].first = Point(v[i].x(), v[i].y(), v[i].z());
   return p;
 }
-double best_apss_rms(const Samples& s, const Point_list& pts, const Ground_truth& gt, double& best_t)
+// Mean unoriented angle (degrees) between the normals of `pts` and the true surface's.
+double mean_normal_error(const Ground_truth& gt, const Point_list& pts)
+{
+  double s = 0;
+  for (const auto& p : pts) {
+    const double c = std::abs(p.second * gt.distance_and_normal(p.first).second) / std::sqrt(p.second.squared_length());
+    s += std::acos((std::min)(1.0, c)) * 180 / M_PI;
+  }
+  return s / double(pts.size());
+}
+// The RMS of APSS at its best scale of a sweep, that scale and the mean normal error there.
+double best_apss_rms(const Samples& s, const Point_list& pts, const Ground_truth& gt, double& best_t, double* best_normal_deg = nullptr)
 {
   double best = 1e300;
   for (double t : {2, 3, 4, 6, 8, 10, 15}) {
     Point_list p = pts;
     CGAL::project_onto_point_set_surface<CGAL::Parallel_tag>(p, CGAL::APSS_surface_3<K>(s, Length::spacings(t)), np());
     const double e = gt.errors(p).rms;
-    if (e < best) { best = e; best_t = t; }
+    if (e < best) {
+      best = e;
+      best_t = t;
+      if (best_normal_deg) *best_normal_deg = mean_normal_error(gt, p);
+    }
   }
   return best;
 }
@@ -263,6 +278,10 @@ TEST(NLPSS, ProjectionIsIdempotentAndMatchesSamplePath)
     const auto a = s.project_sample(i);
     const auto b = s.project(s.samples().point(i));
     EXPECT_LT((a.point - b.point).norm(), 1e-6 * s.samples().average_spacing());
+    // The normal fit's frame is the blend of n^t0 with the fallback's normal, which the
+    // construction takes at the fallback's projection and project() at the point (measured
+    // up to 9.4e-5 apart).
+    EXPECT_LT((a.normal - b.normal).norm(), 1e-3);
     // Idempotence off the samples, up to the blend with the fallback: its projection moves the
     // image along S_t0 (measured up to 1.7e-3 s), which moves the base point and the weights.
     // (At a sample the leave-one-out patch is used, so the projection of a sample and of its
@@ -548,13 +567,27 @@ TEST_P(NLPSS_accuracy, AgainstBestLocalAPSS)
   const Ground_truth gt(mesh);
   const Point_list pts = sample(mesh, c.n, c.sigma * bbox_diagonal(mesh), 21);
   const auto samples = make_samples(pts);
-  double best_t = 0;
-  const double best = best_apss_rms(samples, pts, gt, best_t);
+  double best_t = 0, best_deg = 0;
+  const double best = best_apss_rms(samples, pts, gt, best_t, &best_deg);
   const double paper = gt.errors(as_points(pts, filtered(NLPSS(samples, Parameters::paper())))).rms;
-  const double dflt = gt.errors(as_points(pts, filtered(NLPSS(samples, Parameters())))).rms;
-  std::printf("%s N=%zu sigma=%.2f%%: noisy %.5g | best APSS (t=%gs) %.5g | NLPSS paper %.5g (%.3fx) | NLPSS default %.5g (%.3fx)\n",
-              c.shape, c.n, 100 * c.sigma, gt.errors(pts).rms, best_t, best, paper, paper / best, dflt, dflt / best);
+  const NLPSS s(samples, Parameters());
+  Point_list out = pts, base = pts;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const auto r = s.project_sample(i);
+    out[i] = {Point(r.point.x(), r.point.y(), r.point.z()), Vector(r.normal.x(), r.normal.y(), r.normal.z())};
+    const Vector3 n = s.base_normal(i);
+    base[i] = {out[i].first, Vector(n.x(), n.y(), n.z())};
+  }
+  const double dflt = gt.errors(out).rms, deg = mean_normal_error(gt, out), base_deg = mean_normal_error(gt, base);
+  std::printf("%s N=%zu sigma=%.2f%%: noisy %.5g | best APSS (t=%gs) %.5g, %.2f deg | NLPSS paper %.5g (%.3fx) | NLPSS default %.5g (%.3fx), "
+              "%.2f deg (n^t0: %.2f deg)\n",
+              c.shape, c.n, 100 * c.sigma, gt.errors(pts).rms, best_t, best, best_deg, paper, paper / best, dflt, dflt / best, deg,
+              base_deg);
   EXPECT_LT(dflt / best, c.max_ratio);
+  // The normals of the result surface are as good as the best APSS's (the automatic-scale
+  // issue's goal 5) and better than those of the base S_t0.
+  EXPECT_LT(deg, best_deg);
+  EXPECT_LT(deg, base_deg);
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, NLPSS_accuracy,

@@ -26,19 +26,24 @@ class Fixed_radius_grid
 {
 public:
   Fixed_radius_grid() = default;
-  Fixed_radius_grid(const PSS_sample_set_3& S, double radius) : m_r(radius), m_inv(1 / radius), m_min(S.bbox_min())
+  Fixed_radius_grid(const PSS_sample_set_3& S, double radius) : Fixed_radius_grid(S.points(), S.bbox_min(), radius) {}
+
+  /// Over any points; `min` is a corner below most of them (those below it share the first
+  /// cubes: slower, never wrong). A point with a NaN coordinate is never found.
+  Fixed_radius_grid(const std::vector<Vector3>& points, const Vector3& min, double radius)
+    : m_r(radius), m_inv(1 / radius), m_min(min)
   {
-    const std::size_t N = S.size();
+    const std::size_t N = points.size();
     std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(N);
     for (std::size_t i = 0; i < N; ++i) {
-      const Vector3& p = S.point(i);
+      const Vector3& p = points[i];
       keyed[i] = {key(cell(p.x(), 0), cell(p.y(), 1), cell(p.z(), 2)), std::uint32_t(i)};
     }
     std::sort(keyed.begin(), keyed.end());
     m_x.resize(N); m_y.resize(N); m_z.resize(N); m_id.resize(N);
     for (std::size_t e = 0; e < N; ++e) {
       const std::uint32_t i = keyed[e].second;
-      m_x[e] = S.point(i).x(); m_y[e] = S.point(i).y(); m_z[e] = S.point(i).z(); m_id[e] = i;
+      m_x[e] = points[i].x(); m_y[e] = points[i].y(); m_z[e] = points[i].z(); m_id[e] = i;
       if (e == 0 || keyed[e].first != keyed[e - 1].first) { m_keys.push_back(keyed[e].first); m_begin.push_back(std::uint32_t(e)); }
     }
     m_begin.push_back(std::uint32_t(N));
@@ -48,6 +53,10 @@ public:
   /// data stored by entry is read in the order the searches visit it.
   std::size_t entries() const { return m_id.size(); }
   std::uint32_t sample(std::uint32_t e) const { return m_id[e]; }
+  /// The position of entry e.
+  Vector3 position(std::uint32_t e) const { return Vector3(m_x[e], m_y[e], m_z[e]); }
+  /// The radius r.
+  double radius() const { return m_r; }
 
   /// Calls f(e) for every entry e whose sample lies strictly within r of c.
   template <class F>
