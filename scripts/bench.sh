@@ -65,7 +65,7 @@ if [ $QUICK = 1 ]; then
 else
   N=50000
   # Equal-effort sweeps: 4 scales per local model, for the two-step baseline, PCL's MLS and
-  # NLPSS's t0 (nlbest, the defaults' t0 = 15 s among them); jet 3 k x 2 iterations,
+  # NLPSS's t0 (nlbest, the defaults' t0 = 22 s among them); jet 3 k x 2 iterations,
   # bilateral 3 k x 3.
   LOCAL="methods=nlpss,spss,imls,apss,rimls,hpss,jet,bilateral,twostep,pcl scales=4,6,9,14"
   WITH_NLBEST="${LOCAL/methods=nlpss,/methods=nlpss,nlbest,}"

@@ -292,8 +292,8 @@ static int run(int argc, char** argv)
       p[i] = {Point(r.point.x(), r.point.y(), r.point.z()), Vector(r.normal.x(), r.normal.y(), r.normal.z())};
     });
     const double sum = seconds_since(t_built), total = seconds_since(t_start);
-    std::printf("# %s: h %.4g, sample noise %.4g, patch noise %.4g, build %.2fs, sum %.2fs, %.1f projections/s\n", name,
-                nl.h(), nl.estimated_sample_noise(), nl.estimated_patch_noise(), build, sum, N / total);
+    std::printf("# %s: t1 %.3g s, h %.4g, sample noise %.4g, patch noise %.4g, build %.2fs, sum %.2fs, %.1f projections/s\n", name,
+                nl.t1() / samples->average_spacing(), nl.h(), nl.estimated_sample_noise(), nl.estimated_patch_noise(), build, sum, N / total);
     {
       const auto& sel = nl.fallback_scale_selection();
       std::string sc;
@@ -338,7 +338,7 @@ static int run(int argc, char** argv)
       CGAL::NLPSS::Parameters pa = prm;
       const double sp = samples->average_spacing();
       pa.t0 = Length::absolute(prm.t0.resolve(sp));
-      pa.t1 = Length::absolute(prm.t1.resolve(sp));
+      pa.t1 = Length::absolute(nl.t1());
       const CGAL::Non_local_point_set_surface_3<K> nlA(std::make_shared<const CGAL::PSS_sample_set_3>(A, np()), pa);
       Point_list PB = B;
       std::vector<double> r_fine(B.size()), r_result(B.size());
@@ -392,8 +392,8 @@ static int run(int argc, char** argv)
   auto nlpss_parameters = [&]() {
     CGAL::NLPSS::Parameters prm;
     if (kv.count("paper")) prm = CGAL::NLPSS::Parameters::paper();
-    prm.t0 = Length::spacings(num("t0", 15));
-    prm.t1 = Length::spacings(num("t1", 3));
+    if (kv.count("t0")) prm.t0 = Length::spacings(num("t0", 22));
+    if (kv.count("t1")) prm.t1 = Length::spacings(num("t1", 3));
     if (kv.count("l")) prm.patch_size = Length::spacings(num("l", 5));
     prm.patch_resolution = int(num("n", 2));
     prm.h_factor = num("hf", 1);

@@ -156,7 +156,12 @@ int run(const Options& o, Point_set& ps, bool had_normals)
     Progress progress("building the NLPSS");
     const NL op(samples, prm, progress.callback());
     progress.finish();
-    std::cout << "t1:                 " << fmt(op.t1()) << " (" << fmt(op.t1() / s) << " s)\n"
+    std::cout << "t1:                 " << fmt(op.t1()) << " (" << fmt(op.t1() / s) << " s, "
+              << (prm.t1 ? std::string("given")
+                         : "automatic: " + fmt(CGAL::NLPSS::Parameters::automatic_t1_per_noise) + " x the noise " +
+                               fmt(op.fallback_scale_selection().prediction_rms) + " (the fallback's cross-validated prediction error), in [" +
+                               fmt(CGAL::NLPSS::Parameters::automatic_t1_minimum) + " s, t0 / 2]")
+              << ")\n"
               << "patch size l:       " << fmt(op.patch_size()) << " (" << fmt(op.patch_size() / s) << " s)\n"
               << "patch resolution n: " << op.patch_resolution() << " (" << (2 * op.patch_resolution() + 1) << "x"
               << (2 * op.patch_resolution() + 1) << " values)\n"

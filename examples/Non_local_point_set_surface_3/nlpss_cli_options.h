@@ -103,8 +103,9 @@ inline const char* common_options_help()
 "  --operator M         local model: apss (default), spss, imls, rimls, hpss\n"
 "  --local              the local model alone at scale t0 (for comparison); t1 and the\n"
 "                       non-local options are then ignored\n"
-"  --t0 L               coarse scale (default 15x); alone, t1 and the patch size follow it\n"
-"  --t1 L               fine scale (default 3x; t0/5 when only --t0 is given); t1 < t0\n"
+"  --t0 L               coarse scale (default 22x, reconstruct 15x); the patch size follows it\n"
+"  --t1 L               fine scale (default: 5 times the estimated noise, at least 3x and\n"
+"                       at most t0/2; see nlpss info); t1 < t0\n"
 "  --patch-size L       patch side l (default t0/3)\n"
 "  --patch-resolution N patches of (2N+1)^2 samples (default 2, in [1, 16])\n"
 "  --h L                similarity h of eq. (9) (default: from the estimated noise)\n"
@@ -300,16 +301,12 @@ inline Options parse(int argc, char** argv)
   return o;
 }
 
-/// The library's parameters with the command line's overrides; when only --t0 is given, t1
-/// follows it at the library's default ratio t1/t0 (the patch size follows it by default).
+/// The library's parameters with the command line's overrides (t1 automatic unless given; the
+/// patch size follows t0 by default); `reconstruct` starts from `Parameters::for_meshing()`.
 inline CGAL::NLPSS::Parameters make_parameters(const Options& o)
 {
-  CGAL::NLPSS::Parameters p;
-  const CGAL::NLPSS::Parameters d;
-  if (o.t0) {
-    p.t0 = *o.t0;
-    if (!o.t1) p.t1 = CGAL::NLPSS::Length{o.t0->value * d.t1.value / d.t0.value, o.t0->in_spacing_units};
-  }
+  CGAL::NLPSS::Parameters p = o.command == "reconstruct" ? CGAL::NLPSS::Parameters::for_meshing() : CGAL::NLPSS::Parameters();
+  if (o.t0) p.t0 = *o.t0;
   if (o.t1) p.t1 = *o.t1;
   if (o.patch_size) p.patch_size = *o.patch_size;
   if (o.patch_resolution) p.patch_resolution = *o.patch_resolution;

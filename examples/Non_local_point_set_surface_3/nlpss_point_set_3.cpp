@@ -68,7 +68,7 @@ int main(int argc, char** argv)
   for (const std::string& p : points.properties()) std::cout << " " << p;
   std::cout << "\n";
 
-  CGAL::NLPSS::Parameters prm;  // t0 = 15 s, t1 = 3 s, 5x5 patches, automatic h
+  CGAL::NLPSS::Parameters prm;  // t0 = 22 s, t1 from the noise, 5x5 patches, automatic h
   try {
     // 1. Outliers: the samples farthest from the NLPSS (at most 2%, only those farther than
     // 4 times the estimated noise) are moved to the end of the range; remove() marks them

@@ -32,8 +32,8 @@ int main(int argc, char** argv)
     return 1;
   }
 
-  CGAL::NLPSS::Parameters prm;                    // t0 = 15 s, t1 = 3 s, 5x5 patches, automatic h
-  prm.t0 = CGAL::NLPSS::Length::spacings(15);     // s = CGAL::compute_average_spacing(points, 6)
+  CGAL::NLPSS::Parameters prm;                    // t0 = 22 s, t1 from the noise, 5x5 patches, automatic h
+  prm.t0 = CGAL::NLPSS::Length::spacings(22);     // s = CGAL::compute_average_spacing(points, 6)
   try {
     const CGAL::NLPSS::Point_set_processing_result done = CGAL::nlpss_smooth_point_set<CGAL::Parallel_if_available_tag>(
         points, prm, np.callback([](double f) { std::cerr << "\r" << int(100 * f) << " %"; return true; }));

@@ -348,7 +348,7 @@ private:
     std::vector<double> lambda;  // its share in the result
     std::vector<double> fb_value;  // <p_i - Pi^t_f(p_i), n^t_f>
     std::vector<Vector3> result, result_n;  // the result at the samples and its normal
-    std::shared_ptr<const NLPSS::internal::Fixed_radius_grid> result_grid;  // the results, at radius t1
+    std::shared_ptr<const NLPSS::internal::Fixed_radius_grid> result_grid;  // the results, at the normals' radius
     // Evaluation::interpolated: the coarse primitive at every base point and the height of the
     // result above it, <result_i - Pi^t0(p_i), n^t0>.
     std::vector<NLPSS::internal::Algebraic_sphere> base_fit;
@@ -414,14 +414,13 @@ private:
       : samples(std::move(s)), prm(p), work(PSS_sample_set_3::spatially_ordered(*checked(samples, p))),
         internal(inverse(samples->spatial_order())),
         coarse(coarse_samples(work, p, cell_of, cell_normal_sum), NLPSS::Length::absolute(p.t0.resolve(work->average_spacing()))),
-        fine(work, p.t1), fallback(fine), patches(coarse, fine, p, patch_side(p, fine, coarse))
+        fine(work, p.t1 ? *p.t1 : NLPSS::Length::spacings(NLPSS::Parameters::automatic_t1_minimum)), fallback(fine),
+        patches(coarse, fine, p, patch_side(p, fine, coarse))
     {
-      const double sp = samples->average_spacing();
       P = patches.size();
       N = samples->size();
       alpha = p.alpha;
       interpolated = p.evaluation == NLPSS::Evaluation::interpolated;
-      exclusion = p.exclusion_radius ? p.exclusion_radius->resolve(sp) : fine.scale() + patches.side() / std::sqrt(2.0);
       coarse.set_projection_tolerance(projection_tolerance * coarse.scale());
     }
     // Pi^t0 and the fallback's projections stop once an iteration moves less than 1e-3 of
@@ -433,6 +432,23 @@ private:
     // The radius of the candidate pools of a sample's fits, in units of their scale: more than
     // the projections' own pools (1.25 t), so that those are not searched again.
     static constexpr double sample_pool_radius = 1.3;
+
+    // The coarse fits of the calling thread search one candidate pool around p while it lives.
+    class Coarse_pool
+    {
+    public:
+      Coarse_pool(const State& s, const Vector3& p) : m_context(s.coarse.samples(), filled(s, p)) {}
+
+    private:
+      static const NLPSS::internal::Neighbor_pool& filled(const State& s, const Vector3& p)
+      {
+        thread_local NLPSS::internal::Neighbor_pool pool;
+        thread_local std::vector<NLPSS::Neighbor> found;
+        pool.fill(s.coarse.samples(), p, sample_pool_radius * s.coarse.scale(), found);
+        return pool;
+      }
+      NLPSS::internal::Fit_context m_context;
+    };
 
     static std::vector<std::uint32_t> inverse(const std::vector<std::uint32_t>& order)
     {
@@ -459,20 +475,25 @@ private:
     void build(const Callback& cb)
     {
       // Progress: the stages' shares of the construction time, measured at 50k samples.
-      const double f_base = prm.two_stage ? 0.45 : 0.6, f_scale = f_base + 0.05, f_two = prm.two_stage ? 0.75 : f_scale;
+      const double f_select = 0.05, f_base = f_select + (prm.two_stage ? 0.45 : 0.6), f_two = prm.two_stage ? 0.75 : f_base;
       base.resize(N); base_n.resize(N); base_flags.resize(N); disp.resize(N); value.resize(N);
       desc.assign(std::size_t(P) * N, 0.f);
       if (interpolated) base_fit.resize(N);
       const PSS_sample_set_3& S = *work;  // in spatial order: the loops run in it
+      // The fallback's scale and the noise first: the automatic t1 follows the noise.
+      select_fallback();
+      if (!prm.t1)
+        fine = fine.at_scale(NLPSS::Length::absolute(
+            NLPSS::Parameters::automatic_t1(fallback_selection.prediction_rms, S.average_spacing(), coarse.scale())));
+      exclusion = prm.exclusion_radius ? prm.exclusion_radius->resolve(S.average_spacing())
+                                       : fine.scale() + patches.side() / std::sqrt(2.0);
+      if (cb && !cb(f_select)) throw NLPSS::Operation_cancelled();
       const bool ok = NLPSS::internal::parallel_for<ConcurrencyTag>(
           N,
           [&](std::size_t i) {
             // One search of the coarse samples for the projection's iterations and the
             // leave-one-out fit at its end (within the noise of p_i, far less than t0 / 4).
-            thread_local NLPSS::internal::Neighbor_pool pool;
-            thread_local std::vector<NLPSS::Neighbor> found;
-            pool.fill(coarse.samples(), S.point(i), sample_pool_radius * coarse.scale(), found);
-            NLPSS::internal::Fit_context pooled(coarse.samples(), pool);
+            const Coarse_pool pooled(*this, S.point(i));
             const NLPSS::PSS_projection c = coarse.project(S.point(i));
             base[i] = c.point;
             base_n[i] = c.normal;
@@ -493,10 +514,8 @@ private:
             const int centre = P / 2;
             value[i] = prm.estimator == NLPSS::Estimator::displacement ? disp[i] : -double(desc[std::size_t(centre) * N + i]);
           },
-          NLPSS::internal::sub_callback(cb, 0, f_base));
+          NLPSS::internal::sub_callback(cb, f_select, f_base));
       if (!ok) throw NLPSS::Operation_cancelled();
-      select_fallback();
-      if (cb && !cb(f_scale)) throw NLPSS::Operation_cancelled();
       estimate_noise();
       h = prm.h ? *prm.h : prm.h_factor * std::sqrt(2.0) * sigma_patch;
       if (!(h > 0)) h = 1e-6 * S.average_spacing();  // noise-free input: only identical patches match
@@ -509,7 +528,7 @@ private:
         desc2.assign(std::size_t(P) * N, 0.f);
         const bool ok2 = NLPSS::internal::parallel_for<ConcurrencyTag>(
             stage1->block_count(), [&](std::size_t b) { stage1->block_mean_descriptors(b, base.data(), desc2.data()); },
-            NLPSS::internal::sub_callback(cb, f_scale, f_two));
+            NLPSS::internal::sub_callback(cb, f_base, f_two));
         if (!ok2) throw NLPSS::Operation_cancelled();
         stage2 = NLPSS::internal::make_non_local_sum(sum_data(desc2, inv_h2_second), prm);
       }
@@ -545,8 +564,12 @@ private:
           },
           NLPSS::internal::sub_callback(cb, f_sums, f_blend));
       if (!ok3) throw NLPSS::Operation_cancelled();
-      // The normals of the result surface, at the fine scale: the scale of the relief the patches see.
-      result_grid = std::make_shared<const NLPSS::internal::Fixed_radius_grid>(result, S.bbox_min(), fine.scale());
+      // The normals of the result surface, at the fine scale (the scale of the relief the
+      // patches see) up to 3 s: the results are denoised, and where the noise makes t1 larger
+      // a fit over it rounds the relief (ridged torus, sigma 0.5 %: 18.9 degrees at 3 s, 22.7
+      // at the automatic t1 = 5.1 s).
+      const double normal_radius = (std::min)(fine.scale(), NLPSS::Parameters::automatic_t1_minimum * S.average_spacing());
+      result_grid = std::make_shared<const NLPSS::internal::Fixed_radius_grid>(result, S.bbox_min(), normal_radius);
       if (!NLPSS::internal::parallel_for<ConcurrencyTag>(
               N, [&](std::size_t i) { result_n[i] = NLPSS::internal::height_field_normal(*result_grid, result[i], result_n[i]); },
               NLPSS::internal::sub_callback(cb, f_blend, 1.0)))
@@ -586,8 +609,14 @@ private:
       const std::vector<std::size_t> queries = spread_samples(4000);
       NLPSS::internal::Independent_normals normals;
       normals.build<ConcurrencyTag>(S, 18);
-      std::vector<Vector3> qb, qn;
-      for (std::size_t i : queries) { qb.push_back(base[i]); qn.push_back(base_n[i]); }
+      // The queries' footprints Pi^t0(p_i), computed as the construction computes them.
+      std::vector<Vector3> qb(queries.size()), qn(queries.size());
+      NLPSS::internal::parallel_for<ConcurrencyTag>(queries.size(), [&](std::size_t a) {
+        const Coarse_pool pooled(*this, S.point(queries[a]));
+        const NLPSS::PSS_projection c = coarse.project(S.point(queries[a]));
+        qb[a] = c.point;
+        qn[a] = c.normal;
+      });
       fallback_selection = NLPSS::internal::select_scale<ConcurrencyTag>(fine, candidates, queries, qb, qn, normals);
       const double tf = fallback_selection.scale;
       fallback = fine.at_scale(NLPSS::Length::absolute(tf));

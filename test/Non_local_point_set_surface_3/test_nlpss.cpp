@@ -11,6 +11,7 @@
 #include <nlpss_test_shapes.h>
 
 #include <cstdio>
+#include <limits>
 #include <random>
 
 using namespace nlpss_test;
@@ -63,6 +64,65 @@ double best_apss_rms(const Samples& s, const Point_list& pts, const Ground_truth
   return best;
 }
 } // namespace
+
+// The normal of the result surface (internal/Height_field_normal.h): exact on planes and
+// quadrics whatever the first guess, the first guess itself where the points cannot say more.
+TEST(NLPSS, HeightFieldNormalIsExactOnQuadricsAndFallsBackOnDegeneratePoints)
+{
+  using CGAL::NLPSS::internal::Fixed_radius_grid;
+  using CGAL::NLPSS::internal::height_field_normal;
+  const Vector3 n_true = Vector3(0.3, -0.2, 1).normalized();
+  const Vector3 a = n_true.cross(Vector3::UnitX()).normalized(), b = n_true.cross(a);
+  const Vector3 c(0.1, 0.2, 0.3);
+  const Vector3 n0 = Vector3(0.5, 0.1, 1).normalized(); // 25 degrees off
+  auto on_surface = [&](double u, double v, double k) { return Vector3(c + u * a + v * b + k * (u * u - 0.5 * u * v + 2 * v * v) * n_true); };
+  auto grid_on = [&](double k) {
+    std::vector<Vector3> pts;
+    for (int i = -6; i <= 6; ++i)
+      for (int j = -6; j <= 6; ++j) pts.push_back(on_surface(0.03 * i, 0.03 * j, k));
+    return Fixed_radius_grid(pts, Vector3(-2, -2, -2), 0.2);
+  };
+  // A plane is a linear height field in any frame: exact from a guess 25 degrees off.
+  EXPECT_NEAR(height_field_normal(grid_on(0), c, n0).dot(n_true), 1.0, 1e-12);
+  EXPECT_NEAR(height_field_normal(grid_on(0), c, -n0).dot(n_true), -1.0, 1e-12) << "oriented like n0";
+  // A quadric is a quadratic height field in its own frame (exact there); in a tilted frame it
+  // is not, and the slope at c is off by the cubic terms. Curvature up to 2 (1 / r = 5): the
+  // fit removes all but about 1 % of the guess's error (measured 0.2 degrees of 25).
+  EXPECT_NEAR(height_field_normal(grid_on(0.5), c, n_true).dot(n_true), 1.0, 1e-12);
+  for (double k : {0.1, 0.5})
+    for (double guess_deg : {5.0, 25.0}) {
+      const Vector3 g = (n_true + std::tan(guess_deg * M_PI / 180) * a).normalized();
+      const double e = std::acos((std::min)(1.0, height_field_normal(grid_on(k), c, g).dot(n_true))) * 180 / M_PI;
+      EXPECT_LT(e, 0.02 * guess_deg) << "k = " << k << ", guess off by " << guess_deg << " degrees";
+    }
+  { // 6 to 11 points: the plane through them
+    std::vector<Vector3> pts;
+    for (int i = 0; i < 8; ++i) pts.push_back(on_surface(0.05 * std::cos(i), 0.05 * std::sin(2.0 * i), 0));
+    const Fixed_radius_grid grid(pts, Vector3(-2, -2, -2), 0.2);
+    EXPECT_NEAR(height_field_normal(grid, c, n0).dot(n_true), 1.0, 1e-12);
+  }
+  auto expect_n0 = [&](const std::vector<Vector3>& pts, const Vector3& at, const char* what) {
+    const Fixed_radius_grid grid(pts, Vector3(-2, -2, -2), 0.2);
+    const Vector3 n = height_field_normal(grid, at, n0);
+    EXPECT_TRUE(n.allFinite()) << what;
+    EXPECT_EQ(n, n0) << what;
+  };
+  std::vector<Vector3> line, few, far;
+  for (int i = -10; i <= 10; ++i) line.push_back(c + 0.01 * i * a + 0.002 * i * n_true);
+  for (int i = 0; i < 5; ++i) few.push_back(on_surface(0.05 * std::cos(i), 0.05 * std::sin(i), 0));
+  for (int i = 0; i < 30; ++i) far.push_back(c + Vector3(1, 1, 1) + 0.01 * i * a);
+  expect_n0(line, c, "collinear points");
+  expect_n0(few, c, "five points");
+  expect_n0({c}, c, "the point alone");
+  expect_n0({}, c, "no point");
+  expect_n0(far, c, "no point within r");
+  std::vector<Vector3> dup(40, c); // duplicates of c: no slope
+  expect_n0(dup, c, "duplicates");
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const Fixed_radius_grid grid(line, Vector3(-2, -2, -2), 0.2);
+  EXPECT_EQ(height_field_normal(grid, Vector3(nan, 0, 0), n0), n0);
+  EXPECT_FALSE(height_field_normal(grid, c, Vector3(nan, 0, 0)).allFinite()) << "NaN guess passed through, not invented";
+}
 
 TEST(NLPSS, NoiseFreePlaneGivesZero)
 {
@@ -162,6 +222,39 @@ TEST(NLPSS, FallbackScaleIsCrossValidated)
 // Noise-free input keeps the accuracy of the local APSS at a fine scale: where no patch is
 // similar within the (tiny) h, the result is the local model, not the coarse surface.
 struct Clean_case { const char* shape; std::size_t n; };
+// The automatic fine scale: 5 times the noise the fallback's cross-validation estimates, 3 s
+// on clean input; on noisy input the patches then see the relief above their values' noise.
+TEST(NLPSS, AutomaticFineScaleFollowsTheNoise)
+{
+  const Mesh mesh = make_shape("dimpled_sphere");
+  const Ground_truth gt(mesh);
+  const double diag = bbox_diagonal(mesh);
+  auto run = [&](double sigma, std::optional<Length> t1, double& rms) {
+    const Point_list pts = sample(mesh, 20000, sigma * diag, 9);
+    const auto samples = make_samples(pts);
+    Parameters prm;
+    prm.t1 = t1;
+    const NLPSS s(samples, prm);
+    const double sp = samples->average_spacing(), noise = s.fallback_scale_selection().prediction_rms;
+    if (t1) EXPECT_EQ(s.t1(), t1->resolve(sp));
+    else EXPECT_EQ(s.t1(), Parameters::automatic_t1(noise, sp, s.t0()));
+    if (sigma > 0) {
+      EXPECT_GT(noise, 0.98 * sigma * diag) << "the noise estimate";
+      EXPECT_LT(noise, 1.15 * sigma * diag) << "the noise estimate";
+    }
+    rms = gt.errors(as_points(pts, filtered(s))).rms;
+    std::printf("sigma %.2f %%: t1 %.3g s (noise %.3g, true %.3g), rms %.5g\n", 100 * sigma, s.t1() / sp, noise, sigma * diag, rms);
+    return s.t1() / sp;
+  };
+  double clean = 0, a05 = 0, a1 = 0, f1 = 0;
+  EXPECT_EQ(run(0.0, std::nullopt, clean), Parameters::automatic_t1_minimum);
+  const double t05 = run(0.005, std::nullopt, a05), t10 = run(0.01, std::nullopt, a1);
+  EXPECT_GT(t05, Parameters::automatic_t1_minimum);
+  EXPECT_GT(t10, 1.5 * t05) << "t1 grows with the noise";
+  EXPECT_NEAR(run(0.01, Length::spacings(3), f1), 3.0, 1e-12);
+  EXPECT_LT(a1, 0.95 * f1) << "the automatic t1 against the former default, 3 s, at sigma 1 %";
+}
+
 class NLPSS_clean : public ::testing::TestWithParam<Clean_case> {};
 
 TEST_P(NLPSS_clean, NoiseFreeInputKeepsTheLocalModelsAccuracy)
@@ -527,7 +620,7 @@ TEST(NLPSS, RejectsBadParameters)
   const auto s = make_samples(pts);
   using CGAL::NLPSS::Invalid_parameter;
   Parameters p;
-  p.t1 = Length::spacings(20);
+  p.t1 = p.t0;
   EXPECT_THROW(NLPSS(s, p), Invalid_parameter);
   p = Parameters(); p.h = 0.0;
   EXPECT_THROW(NLPSS(s, p), Invalid_parameter);

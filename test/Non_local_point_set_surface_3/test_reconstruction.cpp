@@ -522,9 +522,7 @@ TEST(Reconstruction, Mesh3RefinementErrorIsReportedWithoutCrashOrFiles)
   in.diag = bbox_diagonal(in.mesh);
   in.points = sample(in.mesh, 50000, 0.005 * in.diag, 1);
   in.samples = std::make_shared<const CGAL::PSS_sample_set_3>(in.points, np());
-  CGAL::NLPSS::Parameters prm;
-  prm.evaluation = CGAL::NLPSS::Evaluation::interpolated;
-  const NLPSS_surface nl(in.samples, prm);
+  const NLPSS_surface nl(in.samples, CGAL::NLPSS::Parameters::for_meshing());
   const auto f = CGAL::make_point_set_surface_implicit_function_3(nl);
   std::remove("dump-bug.mesh");
   std::remove("dump-bug.binary.cgal");

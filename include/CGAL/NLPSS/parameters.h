@@ -6,6 +6,7 @@
 #include <CGAL/NLPSS/Length.h>
 #include <CGAL/NLPSS/exceptions.h>
 
+#include <algorithm>
 #include <optional>
 #include <string>
 
@@ -78,10 +79,28 @@ named-parameter list cannot carry). Lengths default to multiples of the average 
 */
 struct Parameters
 {
-  /// Coarse scale t0 of the base surface S_t0 (paper: 10 to 20 s).
-  Length t0 = Length::spacings(15);
-  /// Fine scale t1 of the patch values (paper: 2 to 4 s). Must be smaller than t0.
-  Length t1 = Length::spacings(3);
+  /// Coarse scale t0 of the base surface S_t0 (paper: 10 to 20 s). Default 22 s: with the
+  /// automatic t1, the best of 9 / 15 / 22 / 32 s on the benchmark's shapes at 50k samples is
+  /// 22 or 32 s on the procedural shapes and 15-22 s on the scanned models (22 s within 2.3 %
+  /// of the best there; user manual, "The Fine Scale").
+  Length t0 = Length::spacings(22);
+  /// Fine scale t1 of the patch values (paper: 2 to 4 s). Must be smaller than t0. Unset (the
+  /// default): chosen from the noise, `automatic_t1_per_noise` times the noise estimated by the
+  /// fallback's cross-validation (its prediction error), at least `automatic_t1_minimum`
+  /// spacings and at most t0 / 2. The patches must see the relief above the noise of their
+  /// values: at a fixed t1 in spacings, the noise of a patch value grows with the noise of the
+  /// samples, and the non-local mean then averages displacements by patches that are similar
+  /// only by their noise (user manual, "The Fine Scale").
+  std::optional<Length> t1;
+  /// The automatic t1 in units of the estimated noise.
+  static constexpr double automatic_t1_per_noise = 5;
+  /// The smallest automatic t1, in average spacings (the paper's 2 to 4 s: clean input).
+  static constexpr double automatic_t1_minimum = 3;
+  /// The fine scale for a given noise estimate (absolute) and the scales it depends on.
+  static double automatic_t1(double noise, double spacing, double t0)
+  {
+    return (std::min)(t0 / 2, (std::max)(automatic_t1_minimum * spacing, automatic_t1_per_noise * noise));
+  }
   /// The coarse surface S_t0 is fitted to cell representatives of the samples (the mean
   /// position and normal of the samples in cubes of this side, weighted by their number; see
   /// `PSS_sample_set_3::cell_representatives()`; a sample left out of its fit is left out of
@@ -157,13 +176,17 @@ struct Parameters
   /// to `for_meshing()`, which selects `Evaluation::interpolated`).
   Evaluation evaluation = Evaluation::exact;
 
-  /// The defaults with `evaluation = Evaluation::interpolated`: the default of the
+  /// The defaults with `evaluation = Evaluation::interpolated` and t0 = 15 s: the default of the
   /// reconstruction functions, whose meshers evaluate f_NL millions of times away from the
   /// samples (with `Evaluation::exact`, 25 minutes of meshing for 25 000 samples).
   static Parameters for_meshing()
   {
     Parameters p;
     p.evaluation = Evaluation::interpolated;
+    // t0 = 22 s (the filtering default) grew sheets away from the surface of the fandisk
+    // (50k samples, sigma 0.5 %: 161 458 faces trimmed as farther than t0 / 2 from every
+    // sample, the rest not closed); 15 s, the scale of the meshing benchmarks, is kept.
+    p.t0 = Length::spacings(15);
     return p;
   }
 
@@ -177,6 +200,8 @@ struct Parameters
     p.exclusion_radius = Length::absolute(0);
     p.leave_one_out = false;
     p.two_stage = false;
+    p.t0 = Length::spacings(15);
+    p.t1 = Length::spacings(3);
     return p;
   }
 
@@ -184,10 +209,12 @@ struct Parameters
   void validate(double spacing) const
   {
     t0.check_positive("t0");
-    t1.check_positive("t1");
-    if (!(t1.resolve(spacing) < t0.resolve(spacing)))
-      throw Invalid_parameter("t1 must be smaller than t0 (t1 = " + std::to_string(t1.resolve(spacing)) +
-                              ", t0 = " + std::to_string(t0.resolve(spacing)) + ")");
+    if (t1) {
+      t1->check_positive("t1");
+      if (!(t1->resolve(spacing) < t0.resolve(spacing)))
+        throw Invalid_parameter("t1 must be smaller than t0 (t1 = " + std::to_string(t1->resolve(spacing)) +
+                                ", t0 = " + std::to_string(t0.resolve(spacing)) + ")");
+    }
     if (patch_size) patch_size->check_positive("the patch size l");
     if (coarse_cell && (!(coarse_cell->value >= 0) || !std::isfinite(coarse_cell->value)))
       throw Invalid_parameter("coarse_cell must be finite and >= 0");
