@@ -19,6 +19,7 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -29,6 +30,7 @@
 #include <tuple>
 #include <vector>
 
+#include <time.h>
 #include <unistd.h>
 
 namespace nlpss_cli {
@@ -45,10 +47,25 @@ inline void say(const std::string& s) { if (!quiet_flag()) std::cerr << "nlpss: 
 
 // ---- interruption ----------------------------------------------------------------------
 inline volatile std::sig_atomic_t g_interrupted = 0;
+inline std::int64_t g_interrupted_at_ns = 0;  // written by the handler only
+inline std::int64_t monotonic_ns()            // clock_gettime is async-signal-safe
+{
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return std::int64_t(t.tv_sec) * 1000000000 + t.tv_nsec;
+}
 extern "C" inline void nlpss_on_sigint(int)
 {
-  if (g_interrupted) std::_Exit(EXIT_INTERRUPTED);  // second Ctrl-C: leave at once
-  g_interrupted = 1;
+  const std::int64_t now = monotonic_ns();
+  if (!g_interrupted) {
+    g_interrupted_at_ns = now;
+    g_interrupted = 1;
+    return;
+  }
+  // A second Ctrl-C leaves at once, without the clean-up. One sent within half a second of the
+  // first is the same interruption delivered twice: `timeout -s INT` signals the process and
+  // then its process group, and both can arrive separately.
+  if (now - g_interrupted_at_ns > 500000000) std::_Exit(EXIT_INTERRUPTED);
 }
 inline void install_sigint_handler()
 {

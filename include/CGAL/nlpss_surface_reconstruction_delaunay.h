@@ -22,8 +22,8 @@
 #include <atomic>
 #include <chrono>
 #include <functional>
+#include <future>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -139,28 +139,42 @@ struct Is_surface_mesh : std::false_type {};
 template <class P>
 struct Is_surface_mesh<CGAL::Surface_mesh<P>> : std::true_type {};
 
-// Progress, cancellation and call counting of the mesher's oracle. The callback is called
-// every 2048 oracle calls by whichever thread makes that call, never concurrently.
+// Progress and cancellation of the mesher's oracle: the oracle counts its calls and reads the
+// stop flag; the calling thread, while a worker thread meshes, reports the fraction estimated
+// from the count and sets the flag when the callback returns false. (Called from the oracle,
+// the callback could not stop a mesher that stops calling it: a parallel Mesh_3 refinement of
+// the fandisk ran past a 600 s budget checked there.)
 struct Oracle_progress
 {
-  Callback callback;
   double begin = 0, end = 1;
   double expected_calls = 1;
   std::atomic<std::size_t> calls{0};
   std::atomic<bool> stop{false};
   bool throw_on_stop = false;  // Surface_mesher has no stop hook: unwind with an exception
-  std::mutex mutex;
 
-  void tick()
+  void tick() { calls.fetch_add(1, std::memory_order_relaxed); }
+  double fraction() const
   {
-    const std::size_t c = calls.fetch_add(1, std::memory_order_relaxed) + 1;
-    if (!callback || (c & 2047u) != 0) return;
-    std::unique_lock<std::mutex> lock(mutex, std::try_to_lock);
-    if (!lock.owns_lock()) return;
-    const double frac = (std::min)(0.99, double(c) / expected_calls);
-    if (!stop.load() && !callback(begin + (end - begin) * frac)) stop.store(true);
+    return begin + (end - begin) * (std::min)(0.99, double(calls.load(std::memory_order_relaxed)) / expected_calls);
   }
 };
+
+// Runs `mesh` in a worker thread with the calling thread's CGAL default random generator
+// (thread-local in CGAL), calling `callback` from the calling thread every 50 ms meanwhile.
+template <class Mesh>
+void run_mesher_watched(const Mesh& mesh, const Callback& callback, Oracle_progress& progress)
+{
+  CGAL::Random random = CGAL::get_default_random();
+  auto done = std::async(std::launch::async, [&] {
+    CGAL::get_default_random() = random;
+    mesh();
+    random = CGAL::get_default_random();
+  });
+  while (done.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready)
+    if (callback && !progress.stop.load() && !callback(progress.fraction())) progress.stop.store(true);
+  done.get();  // rethrows what the mesher did not catch
+  CGAL::get_default_random() = random;
+}
 
 struct Cancelled_in_oracle {};
 
@@ -253,7 +267,6 @@ bool mesh_implicit_function(const Function& f, PolygonMesh& out, const NP& np, d
   // Oracle with progress: expected calls from the area (about 1.2 s^2 per sample) and the
   // radius bound (about 170 calls per vertex for Surface_mesher, 300 for Mesh_3, measured).
   auto progress = std::make_shared<Oracle_progress>();
-  progress->callback = cv.callback;
   progress->begin = progress_begin;
   progress->end = progress_begin + 0.9 * (1 - progress_begin);
   const double area = 1.2 * s * s * double(f.samples().size());
@@ -272,58 +285,64 @@ bool mesh_implicit_function(const Function& f, PolygonMesh& out, const NP& np, d
   Tmp_mesh tmp;
   const auto t_mesh = std::chrono::steady_clock::now();
   std::string failure;  // CGAL's message if a mesher stopped with an error
-  if (cv.has_seed) CGAL::get_default_random() = CGAL::Random(cv.seed);
-  try {
-    if (cv.mesher == Mesher::surface_mesher) {
-#if CGAL_NLPSS_HAS_SURFACE_MESHER
-      progress->throw_on_stop = true;
-      using Tr = Surface_mesher_triangulation_3<K>;
-      using C2T3 = CGAL::Surface_mesh_complex_2_in_triangulation_3<Tr>;
-      Tr tr;
-      C2T3 c2t3(tr);
-      // As Poisson: centred at the inner point (Implicit_surface_3 requires f(centre) < 0),
-      // enclosing the function's bounding sphere.
-      const double R = std::sqrt(CGAL::squared_distance(inner, bc)) + bR;
-      const K::Sphere_3 sm_sphere(inner, R * R);
-      const std::size_t nv = surface_mesher_make_mesh(c2t3, oracle, sm_sphere, rep.error_bound, cv.angle,
-                                                      rep.radius_bound, rep.distance_bound, cv.topology, 20);
-      if (nv > 0) surface_mesher_output(c2t3, tmp);
-#else
-      rep.message = "Surface_mesher is not available with this CGAL version";
-      return false;
-#endif
-    } else {
-      using Types = Mesh_3_types<K, CGAL::Parallel_if_available_tag>;
-      const CGAL::Bbox_3 box(bc.x() - bR, bc.y() - bR, bc.z() - bR, bc.x() + bR, bc.y() + bR, bc.z() + bR);
-      const double half_diag = bR * std::sqrt(3.0);
-      std::function<double(const Point&)> fn = oracle;
-      // Mesh_3 refines only the components its initial points are on, and its own segments
-      // from the box centre can all end on a small component near the centre (a thin part of
-      // a noisy scan, whose sides' samples interpenetrate). Seeds: segments across the data,
-      // +-max(3 s, t0 / 3) along the normals of 64 samples spread along the spatial order.
-      std::vector<K::Segment_3> seeds;
-      const PSS_sample_set_3& S = f.samples();
-      const double half = (std::max)(3 * s, f.t0() / 3);
-      const std::size_t count = (std::min<std::size_t>)(64, S.size());
-      for (std::size_t k = 0; k < count; ++k) {
-        const std::size_t i = S.spatial_order()[(k * S.size()) / count];
-        const Vector3 a = S.point(i) - half * S.normal(i), b = S.point(i) + half * S.normal(i);
-        seeds.emplace_back(Point(a.x(), a.y(), a.z()), Point(b.x(), b.y(), b.z()));
-      }
-      auto domain = make_implicit_mesh_domain<typename Types::Domain>(fn, box, rep.error_bound / half_diag, std::move(seeds));
-      const auto criteria = make_facet_criteria<typename Types::Criteria>(cv.angle, rep.radius_bound, rep.distance_bound);
-      const auto c3t3 = make_surface_mesh_3<typename Types::C3T3>(domain, criteria, cv.topology, &progress->stop);
-      if (!progress->stop.load()) mesh_3_output(c3t3, tmp);
-    }
-  } catch (const Cancelled_in_oracle&) {
-  } catch (const CGAL::Failure_exception& e) {
-    // Both CGAL meshers can stop with an error that no input check foresees: a refinement
-    // point that is already a vertex ("is already inserted on surface"; measured on 50 000
-    // noisy samples of the fandisk with both meshers, and with CGAL's own Poisson on an open
-    // plane). Other random initial points and a 4 and 16 times finer bisection failed the
-    // same way on the fandisk: reported, not retried.
-    failure = e.message().empty() ? e.what() : e.message();
+#if !CGAL_NLPSS_HAS_SURFACE_MESHER
+  if (cv.mesher == Mesher::surface_mesher) {
+    rep.message = "Surface_mesher is not available with this CGAL version";
+    return false;
   }
+#endif
+  if (cv.has_seed) CGAL::get_default_random() = CGAL::Random(cv.seed);
+  const auto mesh = [&] {
+    try {
+      if (cv.mesher == Mesher::surface_mesher) {
+#if CGAL_NLPSS_HAS_SURFACE_MESHER
+        progress->throw_on_stop = true;
+        using Tr = Surface_mesher_triangulation_3<K>;
+        using C2T3 = CGAL::Surface_mesh_complex_2_in_triangulation_3<Tr>;
+        Tr tr;
+        C2T3 c2t3(tr);
+        // As Poisson: centred at the inner point (Implicit_surface_3 requires f(centre) < 0),
+        // enclosing the function's bounding sphere.
+        const double R = std::sqrt(CGAL::squared_distance(inner, bc)) + bR;
+        const K::Sphere_3 sm_sphere(inner, R * R);
+        const std::size_t nv = surface_mesher_make_mesh(c2t3, oracle, sm_sphere, rep.error_bound, cv.angle,
+                                                        rep.radius_bound, rep.distance_bound, cv.topology, 20);
+        if (nv > 0) surface_mesher_output(c2t3, tmp);
+#endif
+      } else {
+        using Types = Mesh_3_types<K, CGAL::Parallel_if_available_tag>;
+        const CGAL::Bbox_3 box(bc.x() - bR, bc.y() - bR, bc.z() - bR, bc.x() + bR, bc.y() + bR, bc.z() + bR);
+        const double half_diag = bR * std::sqrt(3.0);
+        std::function<double(const Point&)> fn = oracle;
+        // Mesh_3 refines only the components its initial points are on, and its own segments
+        // from the box centre can all end on a small component near the centre (a thin part of
+        // a noisy scan, whose sides' samples interpenetrate). Seeds: segments across the data,
+        // +-max(3 s, t0 / 3) along the normals of 64 samples spread along the spatial order.
+        std::vector<K::Segment_3> seeds;
+        const PSS_sample_set_3& S = f.samples();
+        const double half = (std::max)(3 * s, f.t0() / 3);
+        const std::size_t count = (std::min<std::size_t>)(64, S.size());
+        for (std::size_t k = 0; k < count; ++k) {
+          const std::size_t i = S.spatial_order()[(k * S.size()) / count];
+          const Vector3 a = S.point(i) - half * S.normal(i), b = S.point(i) + half * S.normal(i);
+          seeds.emplace_back(Point(a.x(), a.y(), a.z()), Point(b.x(), b.y(), b.z()));
+        }
+        auto domain = make_implicit_mesh_domain<typename Types::Domain>(fn, box, rep.error_bound / half_diag, std::move(seeds));
+        const auto criteria = make_facet_criteria<typename Types::Criteria>(cv.angle, rep.radius_bound, rep.distance_bound);
+        const auto c3t3 = make_surface_mesh_3<typename Types::C3T3>(domain, criteria, cv.topology, &progress->stop);
+        if (!progress->stop.load()) mesh_3_output(c3t3, tmp);
+      }
+    } catch (const Cancelled_in_oracle&) {
+    } catch (const CGAL::Failure_exception& e) {
+      // Both CGAL meshers can stop with an error that no input check foresees: a refinement
+      // point that is already a vertex ("is already inserted on surface"; measured on 50 000
+      // noisy samples of the fandisk with both meshers, and with CGAL's own Poisson on an open
+      // plane). Other random initial points and a 4 and 16 times finer bisection failed the
+      // same way on the fandisk: reported, not retried.
+      failure = e.message().empty() ? e.what() : e.message();
+    }
+  };
+  run_mesher_watched(mesh, cv.callback, *progress);
   rep.mesh_seconds = since(t_mesh);
   rep.evaluations = progress->calls.load();
   if (!failure.empty()) {
@@ -463,12 +482,12 @@ Steps:
    property map `"v:normal"`;
 6. copy into `out` with `copy_face_graph()` (any `MutableFaceGraph`).
 
-<b>Progress and cancellation.</b> The meshers report no progress; the callback (named
-parameter `callback`) receives an estimate from the number of oracle calls, every 2048 calls,
-from the thread making the call (never concurrently), capped at 99% of the meshing phase.
-Returning false stops: Surface_mesher by an exception thrown from the oracle and caught here
-(the partial mesh is discarded); Mesh_3 through its stop flag (CGAL 5.5; checked between
-refinement steps; the oracle then returns the cheap far field until Mesh_3 returns).
+<b>Progress and cancellation.</b> The meshers report no progress; they run in a worker
+thread while the callback (named parameter `callback`) is called from the calling thread every
+50 ms with an estimate from the number of oracle calls, capped at 99% of the meshing phase.
+Returning false stops: Surface_mesher by an exception thrown from its next oracle call and
+caught here (the partial mesh is discarded); Mesh_3 through its stop flag (CGAL 5.5; checked
+between refinement steps; the oracle then returns the cheap far field until Mesh_3 returns).
 Either way the function returns false and the report says `cancelled`.
 
 \return true on success (a non-empty mesh was written).

@@ -194,11 +194,13 @@ if(NOT kept STREQUAL "keep me")
   math(EXPR FAILURES "${FAILURES} + 1")
 endif()
 
-# Ctrl-C: exit 130, nothing written (SIGINT after 2 s of a run of about 20 s).
+# Ctrl-C: exit 130, nothing written (SIGINT after 3 s of a run of about 30 s on 2 cores; at
+# 20 000 samples the run took 1.6 s and ended before the signal). `timeout` signals the
+# process and then its process group: the driver must take the two as one interruption.
 find_program(TIMEOUT timeout)
 if(TIMEOUT)
-  gen(sample big.ply --shape bumpy_sphere --n 20000 --seed 6)
-  execute_process(COMMAND ${TIMEOUT} --preserve-status -s INT 2 ${NLPSS} smooth big.ply big_out.ply
+  gen(sample big.ply --shape bumpy_sphere --n 200000 --seed 6)
+  execute_process(COMMAND ${TIMEOUT} --preserve-status -s INT 3 ${NLPSS} smooth big.ply big_out.ply
                   WORKING_DIRECTORY "${WORK}" RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
   math(EXPR COUNT "${COUNT} + 1")
   if(NOT rc EQUAL 130 OR EXISTS "${WORK}/big_out.ply" OR NOT err MATCHES "interrupted")

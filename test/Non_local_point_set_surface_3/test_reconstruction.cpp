@@ -529,10 +529,12 @@ TEST(Reconstruction, Mesh3RefinementErrorIsReportedWithoutCrashOrFiles)
   SM mesh;
   Reconstruction_report rep;
   // Parallel Mesh_3 is not deterministic: it usually stops with the error within 90 s, but in
-  // one CI run it refined on past the 600 s test timeout. A run still going after 240 s is
-  // cancelled through the callback, a third outcome that must be as clean.
+  // two CI runs it refined on past the 600 s test timeout (once with this budget checked only
+  // in the oracle's calls; the callback is now called by the calling thread every 50 ms). A
+  // run still going after 180 s is cancelled through the callback, a third outcome that must
+  // be as clean.
   const auto start = std::chrono::steady_clock::now();
-  const auto budget = [start](double) { return std::chrono::steady_clock::now() - start < std::chrono::seconds(240); };
+  const auto budget = [start](double) { return std::chrono::steady_clock::now() - start < std::chrono::seconds(180); };
   const bool ok = CGAL::point_set_surface_reconstruction_delaunay(
       f, mesh, NP::facet_radius(4).facet_distance(0.15).error_bound(0.03).mesher(Mesher::mesh_3).report(&rep).callback(budget));
   std::printf("fandisk 50k Mesh_3: %s (%s)\n", ok ? "meshed" : "failed", rep.message.c_str());
