@@ -20,7 +20,9 @@
 // outline in the wall's plane (the sharp edges and the recess walls).
 // Keys:
 //   methods=LIST   comma separated, from nlpss,paper,spss,imls,apss,rimls,hpss,jet,bilateral,
-//                  twostep,pcl,nlbest (default: all). nlpss: the defaults (or the NLPSS keys below);
+//                  twostep,pcl,nlbest, spss_auto,imls_auto,apss_auto,rimls_auto,hpss_auto
+//                  (default: all but the _auto ones; those: the local model at the scale
+//                  select_local_scale() chooses, role "auto"). nlpss: the defaults (or the NLPSS keys below);
 //                  paper: NLPSS::Parameters::paper() with the indexed sum; twostep: the paper's
 //                  Fig. 7 baseline, non-local point denoising (the nlpss run) followed by APSS
 //                  over the denoised points; pcl: pcl::MovingLeastSquares (only when built
@@ -228,7 +230,8 @@ static int run(int argc, char** argv)
     std::stringstream in(kv.count("methods") ? kv["methods"] : "nlpss,paper,spss,imls,apss,rimls,hpss,jet,bilateral,twostep,pcl,nlbest");
     std::string m;
     const std::set<std::string> known = {"nlpss", "paper", "spss", "imls", "apss", "rimls", "hpss", "jet", "bilateral",
-                                         "twostep", "pcl", "nlbest"};
+                                         "twostep", "pcl", "nlbest", "spss_auto", "imls_auto", "apss_auto",
+                                         "rimls_auto", "hpss_auto"};
     while (std::getline(in, m, ','))
       if (!m.empty()) {
         if (!known.count(m)) { std::fprintf(stderr, "unknown method %s\n", m.c_str()); return 2; }
@@ -292,8 +295,8 @@ static int run(int argc, char** argv)
       p[i] = {Point(r.point.x(), r.point.y(), r.point.z()), Vector(r.normal.x(), r.normal.y(), r.normal.z())};
     });
     const double sum = seconds_since(t_built), total = seconds_since(t_start);
-    std::printf("# %s: t1 %.3g s, h %.4g, sample noise %.4g, patch noise %.4g, build %.2fs, sum %.2fs, %.1f projections/s\n", name,
-                nl.t1() / samples->average_spacing(), nl.h(), nl.estimated_sample_noise(), nl.estimated_patch_noise(), build, sum, N / total);
+    std::printf("# %s: t1 %.3g s over %zu of %zu, h %.4g, sample noise %.4g, patch noise %.4g, build %.2fs, sum %.2fs, %.1f projections/s\n", name,
+                nl.t1() / samples->average_spacing(), nl.fine_surface().samples().size(), N, nl.h(), nl.estimated_sample_noise(), nl.estimated_patch_noise(), build, sum, N / total);
     {
       const auto& sel = nl.fallback_scale_selection();
       std::string sc;
@@ -473,7 +476,21 @@ static int run(int argc, char** argv)
 
   // ---- local point set surfaces, scale sweep ----
   const std::vector<double> scales = list("scales", "2,4,6,8,12");
-  auto local = [&](const char* name, auto make) {
+  auto local = [&](const std::string& name, auto make) {
+    if (methods.count(name + "_auto")) {
+      // The scale chosen by cross-validation (select_local_scale), timed with the projection.
+      const Peak_meter meter(truth_kib);
+      const auto t_start = Clock::now();
+      const CGAL::NLPSS::Scale_selection sel = CGAL::NLPSS::select_local_scale<CGAL::Parallel_tag>(make(Length::spacings(1)));
+      Point_list p = pts;
+      CGAL::project_onto_point_set_surface<CGAL::Parallel_tag>(p, make(Length::absolute(sel.scale)), np());
+      const double s = seconds_since(t_start);
+      std::string scores;
+      for (const auto& c : sel.scores) scores += " " + fmt("%.3g", c.scale / samples->average_spacing()) + ":" + fmt("%.4g", c.cv_rms);
+      std::printf("# %s_auto: t %.3g s (scores%s)\n", name.c_str(), sel.scale / samples->average_spacing(), scores.c_str());
+      rep.line("auto", {name + "_auto", "t=" + fmt("%.3g", sel.scale / samples->average_spacing()), evaluate(truth(), p), s,
+                        meter.peak_kib()});
+    }
     if (!methods.count(name)) return;
     std::vector<Row> rows;
     for (double t : scales) {

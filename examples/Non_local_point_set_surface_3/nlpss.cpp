@@ -90,6 +90,32 @@ void keep_only(Point_set& ps, const std::vector<char>& removed)
   ps = std::move(kept);
 }
 
+// The cross-validation scores of a scale selection, one line per candidate.
+void print_scores(const CGAL::NLPSS::Scale_selection& sel, double s)
+{
+  std::cout << "  cross-validation on " << sel.queries << " samples, RMS residual to the surface fitted without them:\n";
+  for (const auto& c : sel.scores)
+    std::cout << "    t = " << std::setw(6) << fmt(c.scale / s) << " s: " << fmt(c.cv_rms) << " (" << fmt(c.cv_rms / s)
+              << " s)" << (c.scale == sel.scale ? "  <- chosen" : "") << "\n";
+  if (sel.automatic && std::none_of(sel.scores.begin(), sel.scores.end(), [&](const auto& c) { return c.scale == sel.scale; }))
+    std::cout << "    (the chosen scale is the minimum of a parabola through the three lowest scores)\n";
+}
+
+// The local model of --local: at --t0, else at the scale chosen by cross-validation.
+template <class LM>
+LM local_model(const Options& o, const std::shared_ptr<const CGAL::PSS_sample_set_3>& samples,
+               CGAL::NLPSS::Scale_selection* selection = nullptr)
+{
+  const LM model(samples, o.t0 ? *o.t0 : CGAL::NLPSS::Length::spacings(1));
+  if (o.t0) return model;
+  say("choosing the scale of the local " + o.op + " by cross-validation");
+  const CGAL::NLPSS::Scale_selection sel = CGAL::NLPSS::select_local_scale<CT>(model);
+  check_interrupted();
+  say("local scale t = " + fmt(sel.scale) + " (" + fmt(sel.scale / samples->average_spacing()) + " s, cross-validated)");
+  if (selection) *selection = sel;
+  return model.at_scale(CGAL::NLPSS::Length::absolute(sel.scale));
+}
+
 Reconstruction_options mesh_options(const Options& o)
 {
   Reconstruction_options r;
@@ -147,12 +173,17 @@ int run(const Options& o, Point_set& ps, bool had_normals)
               << "] x [" << fmt(lo.z()) << ", " << fmt(hi.z()) << "]\n"
               << "bbox diagonal:      " << fmt(samples->bbox_diagonal()) << "\n"
               << "average spacing s:  " << fmt(s) << "\n"
-              << "operator:           " << o.op << (o.local ? " (local)" : " (non-local)") << "\n"
-              << "t0:                 " << fmt(prm.t0.resolve(s)) << " (" << fmt(prm.t0.resolve(s) / s) << " s)\n";
+              << "operator:           " << o.op << (o.local ? " (local)" : " (non-local)") << "\n";
     if (o.local) {
+      CGAL::NLPSS::Scale_selection sel;
+      const LM surface = local_model<LM>(o, samples, &sel);
+      std::cout << "t:                  " << fmt(surface.scale()) << " (" << fmt(surface.scale() / s) << " s, "
+                << (o.t0 ? "given" : "cross-validated") << ")\n";
+      if (!o.t0) print_scores(sel, s);
       std::cout.flush();
       return EXIT_OK;
     }
+    std::cout << "t0:                 " << fmt(prm.t0.resolve(s)) << " (" << fmt(prm.t0.resolve(s) / s) << " s)\n";
     Progress progress("building the NLPSS");
     const NL op(samples, prm, progress.callback());
     progress.finish();
@@ -172,13 +203,8 @@ int run(const Options& o, Point_set& ps, bool had_normals)
     const CGAL::NLPSS::Scale_selection& sel = op.fallback_scale_selection();
     std::cout << "fallback scale t_f:  " << fmt(sel.scale) << " (" << fmt(sel.scale / s) << " s, "
               << (sel.automatic ? "cross-validated" : "given") << "; the local " << o.op
-              << " where no similar patch is found)\n"
-              << "  cross-validation on " << sel.queries << " samples, RMS residual to the surface fitted without them:\n";
-    for (const auto& c : sel.scores)
-      std::cout << "    t = " << std::setw(6) << fmt(c.scale / s) << " s: " << fmt(c.cv_rms) << " (" << fmt(c.cv_rms / s)
-                << " s)" << (c.scale == sel.scale ? "  <- chosen" : "") << "\n";
-    if (sel.automatic && std::none_of(sel.scores.begin(), sel.scores.end(), [&](const auto& c) { return c.scale == sel.scale; }))
-      std::cout << "    (the chosen scale is the minimum of a parabola through the three lowest scores)\n";
+              << " where no similar patch is found)\n";
+    print_scores(sel, s);
     double lam = 0;
     for (std::size_t i = 0; i < N; ++i) lam += op.confidence(i);
     std::cout << "non-local share:    " << fmt(lam / double(N)) << " (mean lambda over the samples; 0 is the local model)\n";
@@ -188,7 +214,7 @@ int run(const Options& o, Point_set& ps, bool had_normals)
 
   // ---- the local model alone --------------------------------------------------------------
   if (o.local) {
-    const LM surface(samples, prm.t0);
+    const LM surface = local_model<LM>(o, samples);
     if (o.command == "reconstruct") {
       Mesh mesh;
       Progress progress("meshing the local surface");

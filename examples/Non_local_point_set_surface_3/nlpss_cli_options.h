@@ -101,8 +101,9 @@ inline const char* common_options_help()
   return
 "Common options:\n"
 "  --operator M         local model: apss (default), spss, imls, rimls, hpss\n"
-"  --local              the local model alone at scale t0 (for comparison); t1 and the\n"
-"                       non-local options are then ignored\n"
+"  --local              the local model alone (for comparison), at scale t0 if --t0 is\n"
+"                       given, else at the scale chosen by cross-validation (see nlpss\n"
+"                       info --local); t1 and the non-local options are then ignored\n"
 "  --t0 L               coarse scale (default 22x, reconstruct 15x); the patch size follows it\n"
 "  --t1 L               fine scale (default: 5 times the estimated noise, at least 3x and\n"
 "                       at most t0/2; see nlpss info); t1 < t0\n"

@@ -328,6 +328,9 @@ private:
     // every cell's normals (to leave a sample out of its cell); empty without cells.
     std::vector<std::uint32_t> cell_of;
     std::vector<Vector3> cell_normal_sum;
+    // The same for S_t1 over cell representatives (see fine_over_cells()).
+    std::vector<std::uint32_t> fine_cell_of;
+    std::vector<Vector3> fine_cell_normal_sum;
     LocalModel coarse, fine, fallback;
     NLPSS::internal::Patch_descriptor<LocalModel> patches;
     NLPSS::Scale_selection fallback_selection;
@@ -391,23 +394,29 @@ private:
       return s;
     }
     // Sample i (of `work`) left out of the fits of the calling thread: of those over the
-    // samples, and of those of S_t0 over cell representatives (its cell without it: with it,
-    // the patch values of p_i keep its noise through its cell, RMS +2.6 % at cells of t0 / 4).
+    // samples, and of those of S_t0 and S_t1 over cell representatives (its cell without it:
+    // with it, the patch values of p_i keep its noise through its cell, RMS +2.6 % at cells of
+    // t0 / 4).
     class Left_out
     {
     public:
       Left_out(const State& s, std::size_t i) : m_guard(*s.work, i)
       {
-        if (i == std::size_t(-1) || s.cell_of.empty()) return;
-        const std::uint32_t c = s.cell_of[i];
-        const NLPSS::internal::Cell_downdate d =
-            NLPSS::internal::cell_without(s.coarse.samples(), c, s.cell_normal_sum[c], s.work->point(i), s.work->normal(i));
-        m_cell.emplace(d);
+        if (i == std::size_t(-1)) return;
+        if (!s.cell_of.empty()) m_coarse_cell.emplace(downdate(s, s.coarse.samples(), s.cell_of, s.cell_normal_sum, i));
+        if (!s.fine_cell_of.empty()) m_fine_cell.emplace(downdate(s, s.fine.samples(), s.fine_cell_of, s.fine_cell_normal_sum, i));
       }
 
     private:
+      static NLPSS::internal::Cell_downdate downdate(const State& s, const PSS_sample_set_3& cells,
+                                                     const std::vector<std::uint32_t>& cell_of,
+                                                     const std::vector<Vector3>& normal_sums, std::size_t i)
+      {
+        const std::uint32_t c = cell_of[i];
+        return NLPSS::internal::cell_without(cells, c, normal_sums[c], s.work->point(i), s.work->normal(i));
+      }
       typename LocalModel::Leave_out m_guard;
-      std::optional<NLPSS::internal::Cell_downdate_context> m_cell;
+      std::optional<NLPSS::internal::Cell_downdate_context> m_coarse_cell, m_fine_cell;
     };
 
     State(std::shared_ptr<const PSS_sample_set_3> s, const NLPSS::Parameters& p)
@@ -485,6 +494,7 @@ private:
       if (!prm.t1)
         fine = fine.at_scale(NLPSS::Length::absolute(
             NLPSS::Parameters::automatic_t1(fallback_selection.prediction_rms, S.average_spacing(), coarse.scale())));
+      fine_over_cells();  // after the fallback, which was chosen among scales of fits over the samples
       exclusion = prm.exclusion_radius ? prm.exclusion_radius->resolve(S.average_spacing())
                                        : fine.scale() + patches.side() / std::sqrt(2.0);
       if (cb && !cb(f_select)) throw NLPSS::Operation_cancelled();
@@ -604,7 +614,7 @@ private:
       if (prm.fallback_scale) {
         candidates.push_back(prm.fallback_scale->resolve(S.average_spacing()));
       } else {
-        for (double t = 2; t < 23; t *= std::sqrt(2.0)) candidates.push_back(t * S.average_spacing());
+        candidates = NLPSS::internal::candidate_scales(S.average_spacing(), 23);
       }
       const std::vector<std::size_t> queries = spread_samples(4000);
       NLPSS::internal::Independent_normals normals;
@@ -641,6 +651,33 @@ private:
       }
       fallback.set_projection_tolerance(projection_tolerance * fallback.scale());
     }
+
+    // S_t1 over cell representatives of twice the side of S_t0's in proportion to the scale
+    // (t1 / 3.75 by default) where they are a quarter fewer than the samples: the automatic
+    // t1 follows the noise, and at 413k noisy samples (t1 = 7.5 s at t0 = 15 s) the 25 fine
+    // fits of every patch ran over about 400 samples each. Measured there (dimpled sphere,
+    // sigma 0.5 %): cells of t1 / 7.5 are 0.89 times as many as the samples (not used), of
+    // t1 / 3.75 0.57 times, the construction 10-20 % faster (a drifting machine) and the RMS -0.2 %; of
+    // t1 / 2.5 0.32 times, RMS -1.2 %. Cells of less than half a spacing are not tried (at
+    // t1 = 3 s, the default on clean input, they are 0.8 s).
+    void fine_over_cells()
+    {
+      const PSS_sample_set_3& S = *work;
+      const double sp = S.average_spacing(), t1 = fine.scale();
+      const double cell = fine_cell_factor * cell_side(prm, sp, t1);
+      if (cell_of.empty() || !(cell >= 0.5 * sp)) return;
+      try {
+        auto reps = PSS_sample_set_3::cell_representatives(S, cell, &fine_cell_of, &fine_cell_normal_sum);
+        if (reps->size() >= 64 && 4 * reps->size() <= 3 * S.size()) {
+          fine = fine.over(reps, t1);
+          return;
+        }
+      } catch (const NLPSS::Invalid_point_set&) {
+      }
+      fine_cell_of.clear();
+      fine_cell_normal_sum.clear();
+    }
+    static constexpr double fine_cell_factor = 2;
 
     // lambda = W / (W + alpha M), M the fallback kernel's mass at c (paper section III.C).
     double confidence(double W, const Vector3& c) const
@@ -736,18 +773,7 @@ private:
       sigma_patch = sigma_sample * (count ? r / count : 1.0);
     }
 
-    // About `count` samples, every k-th by distance to the centroid: spread over the surface,
-    // and the same samples for a rotated, scaled, translated or reordered copy of the input.
-    std::vector<std::size_t> spread_samples(std::size_t count) const
-    {
-      const PSS_sample_set_3& S = *work;
-      std::vector<std::pair<double, std::uint32_t>> key(N);
-      for (std::size_t i = 0; i < N; ++i) key[i] = {(S.point(i) - S.centroid()).squaredNorm(), std::uint32_t(i)};
-      std::sort(key.begin(), key.end());
-      std::vector<std::size_t> r;
-      for (const std::size_t k : NLPSS::internal::query_samples(N, count)) r.push_back(key[k].second);
-      return r;
-    }
+    std::vector<std::size_t> spread_samples(std::size_t count) const { return NLPSS::internal::spread_samples(*work, count); }
 
     // The descriptor of sample i, contiguous.
     void sample_descriptor(const std::vector<float>& D, std::size_t i, float* out) const

@@ -155,8 +155,9 @@ public:
   }
 
   /*!
-  The cell representatives of `S`: the samples binned in the cubes of side `cell` (and by the
-  axis and sign of their normal's largest coordinate, so that the two sides of a thin
+  The cell representatives of `S`: the samples binned in the cubes of side `cell`, and within
+  a cube by the direction of their normals (a sample joins the first bin of its cube whose
+  first normal is within 60 degrees of its own, else opens a new one: the two sides of a thin
   structure stay apart), each bin replaced by the mean of its positions and normals with the
   number of its samples as its mass (the models weigh a sample's kernel by its mass). A
   surface of scale t >> `cell` over them is the surface over `S` with t^2 / cell^2 fewer
@@ -168,35 +169,43 @@ public:
                                                                       std::vector<std::uint32_t>* cell_of = nullptr,
                                                                       std::vector<Vector3>* normal_sums = nullptr)
   {
-    struct Bin { Vector3 p = Vector3::Zero(), n = Vector3::Zero(); double count = 0; std::size_t first = 0; };
+    // Bins by cones rather than by the axis and sign of a normal's largest coordinate: with
+    // estimated normals a sheet whose normal is near a diagonal had its cubes split in two or
+    // three (at 50k the fine cells of t1 / 3.75 were 16 % more; RMS on the 29 benchmark
+    // cases -3.5 % (elephant, sigma 1 %) to +0.6 % (ridged torus, 0.5 %), lower in 21).
     std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(S.size());
     for (std::size_t i = 0; i < S.size(); ++i) {
       const Vector3 c = (S.point(i) - S.bbox_min()) / cell;
-      const Vector3& n = S.normal(i);
-      int axis = 0;
-      for (int a = 1; a < 3; ++a) if (std::abs(n[a]) > std::abs(n[axis])) axis = a;
-      const std::uint64_t side = std::uint64_t(2 * axis + (n[axis] < 0 ? 1 : 0));
       const std::uint64_t x = std::uint64_t(c.x()) & 0xfffff, y = std::uint64_t(c.y()) & 0xfffff, z = std::uint64_t(c.z()) & 0xfffff;
-      keys[i] = {(((x << 20 | y) << 20 | z) << 3) | side, std::uint32_t(i)};
+      keys[i] = {(x << 20 | y) << 20 | z, std::uint32_t(i)};
     }
     std::sort(keys.begin(), keys.end());
     std::vector<Vector3> p, n;
     std::vector<double> mass;
     if (cell_of) cell_of->resize(S.size());
     if (normal_sums) normal_sums->clear();
+    struct Bin { Vector3 first_normal, sp, sn; double count; std::size_t first; };
+    std::vector<Bin> bins;
     for (std::size_t a = 0; a < keys.size();) {
       std::size_t b = a;
-      Vector3 sp = Vector3::Zero(), sn = Vector3::Zero();
+      bins.clear();
       for (; b < keys.size() && keys[b].first == keys[a].first; ++b) {
-        sp += S.point(keys[b].second);
-        sn += S.normal(keys[b].second);
-        if (cell_of) (*cell_of)[keys[b].second] = std::uint32_t(p.size());
+        const std::uint32_t i = keys[b].second;
+        const Vector3& ni = S.normal(i);
+        std::size_t j = 0;
+        while (j < bins.size() && !(bins[j].first_normal.dot(ni) > 0.5)) ++j;  // cos 60 degrees
+        if (j == bins.size()) bins.push_back({ni, Vector3::Zero(), Vector3::Zero(), 0.0, i});
+        bins[j].sp += S.point(i);
+        bins[j].sn += ni;
+        bins[j].count += 1;
+        if (cell_of) (*cell_of)[i] = std::uint32_t(p.size() + j);
       }
-      if (normal_sums) normal_sums->push_back(sn);
-      const double count = double(b - a);
-      p.push_back(sp / count);
-      n.push_back(sn.norm() > 1e-6 * count ? Vector3(sn) : S.normal(keys[a].second));
-      mass.push_back(count);
+      for (const Bin& bin : bins) {
+        if (normal_sums) normal_sums->push_back(bin.sn);
+        p.push_back(bin.sp / bin.count);
+        n.push_back(bin.sn.norm() > 1e-6 * bin.count ? Vector3(bin.sn) : S.normal(bin.first));
+        mass.push_back(bin.count);
+      }
       a = b;
     }
     auto r = std::make_shared<PSS_sample_set_3>(std::move(p), std::move(n), std::move(mass));

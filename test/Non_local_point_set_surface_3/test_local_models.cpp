@@ -8,6 +8,7 @@
 #include <CGAL/RIMLS_surface_3.h>
 #include <CGAL/SPSS_surface_3.h>
 #include <CGAL/point_set_surface_projection.h>
+#include <CGAL/NLPSS/Scale_selection.h>
 #include <CGAL/Point_set_3.h>
 
 #include <gtest/gtest.h>
@@ -135,6 +136,48 @@ TEST(AllModels, DenoiseNoisySphereAndTorus)
       EXPECT_LT(rimls, c.noisy_rms / 2);
     }
   }
+}
+
+// The local models' automatic scale (select_local_scale): on a shape with relief as good as
+// the best scale of a sweep (the automatic-scale issue's goal: within 3 %), and the largest
+// scales on a sphere, which APSS fits without bias at any scale.
+TEST(AllModels, LocalScaleIsCrossValidated)
+{
+  const Mesh mesh = make_shape("dimpled_sphere");
+  const Ground_truth gt(mesh);
+  const Point_list pts = sample(mesh, 20000, 0.005 * bbox_diagonal(mesh), 4);
+  const Samples samples = make_samples(pts);
+  const double sp = samples->average_spacing();
+  auto check = [&](const char* name, auto model) {
+    double best = 1e300, best_t = 0;
+    for (double t : {3, 4, 5, 6, 7, 8, 10, 12, 15, 19}) {
+      const double e = rms_after_projection(model.at_scale(Length::spacings(t)), pts, gt);
+      if (e < best) { best = e; best_t = t; }
+    }
+    const CGAL::NLPSS::Scale_selection sel = CGAL::NLPSS::select_local_scale<CGAL::Parallel_tag>(model);
+    EXPECT_TRUE(sel.automatic);
+    EXPECT_GE(sel.queries, 3000u);
+    ASSERT_EQ(sel.scores.size(), 9u);  // 2 to 32 spacings in ratio sqrt 2
+    EXPECT_NEAR(sel.scores.front().scale, 2 * sp, 1e-12 * sp);
+    EXPECT_NEAR(sel.scores.back().scale, 32 * sp, 1e-9 * sp);
+    const double e = rms_after_projection(model.at_scale(Length::absolute(sel.scale)), pts, gt);
+    std::printf("%s: automatic t %.3g s RMS %.5g, best of the sweep t %g s RMS %.5g (%.3fx)\n", name, sel.scale / sp, e,
+                best_t, best, e / best);
+    EXPECT_LT(e, 1.03 * best) << name;
+  };
+  check("APSS", CGAL::APSS_surface_3<K>(samples, Length::spacings(1)));
+  check("RIMLS", CGAL::RIMLS_surface_3<K>(samples, Length::spacings(1)));
+
+  Noisy_case c("sphere");
+  const CGAL::APSS_surface_3<K> apss(c.samples, Length::spacings(1));
+  const double chosen = CGAL::NLPSS::select_local_scale<CGAL::Sequential_tag>(apss).scale / c.samples->average_spacing();
+  std::printf("noisy sphere: automatic APSS scale %.3g s\n", chosen);
+  EXPECT_GE(chosen, 16.0);
+  EXPECT_THROW(CGAL::NLPSS::select_local_scale<CGAL::Sequential_tag>(apss, {1.0, -1.0}), CGAL::NLPSS::Invalid_parameter);
+  EXPECT_THROW(CGAL::NLPSS::select_local_scale<CGAL::Sequential_tag>(apss, {std::nan("")}), CGAL::NLPSS::Invalid_parameter);
+  const auto given = CGAL::NLPSS::select_local_scale<CGAL::Sequential_tag>(apss, {0.1});
+  EXPECT_FALSE(given.automatic);
+  EXPECT_EQ(given.scale, 0.1);
 }
 
 TEST(HPSS, InterpolatesSamplesAndIsSmoothBetween)

@@ -612,6 +612,54 @@ TEST(NLPSS, CellDowndateIsTheFitWithoutTheSample)
   EXPECT_EQ(tested, 7);
   EXPECT_GE(emptied, 1);
   std::printf("cell downdate: %d samples, %d in cells of one sample\n", tested, emptied);
+
+  // The downdates of two sets at once (S_t0's and S_t1's cells): each applies to the fits over
+  // its own set only.
+  const double cell2 = 1.5 * s, t2 = 6 * s;
+  std::vector<std::uint32_t> cell_of2;
+  std::vector<CGAL::NLPSS::Vector3> normal_sums2;
+  const auto reps2 = CGAL::PSS_sample_set_3::cell_representatives(*samples, cell2, &cell_of2, &normal_sums2);
+  const std::size_t i = chosen.front();
+  Point_list rest = pts;
+  rest.erase(rest.begin() + std::ptrdiff_t(i));
+  const auto rest_samples = make_samples(rest);
+  const CGAL::APSS_surface_3<K> a1(reps, Length::absolute(t)), a2(reps2, Length::absolute(t2)),
+      r1(CGAL::PSS_sample_set_3::cell_representatives(*rest_samples, cell), Length::absolute(t)),
+      r2(CGAL::PSS_sample_set_3::cell_representatives(*rest_samples, cell2), Length::absolute(t2));
+  const CGAL::NLPSS::Vector3 p = samples->point(i), n = samples->normal(i), x = p + s * n;
+  EXPECT_GT((a2.project(x).point - r2.project(x).point).norm(), 1e-7 * s);
+  const CGAL::NLPSS::internal::Cell_downdate_context d1(
+      CGAL::NLPSS::internal::cell_without(*reps, cell_of[i], normal_sums[cell_of[i]], p, n));
+  const CGAL::NLPSS::internal::Cell_downdate_context d2(
+      CGAL::NLPSS::internal::cell_without(*reps2, cell_of2[i], normal_sums2[cell_of2[i]], p, n));
+  EXPECT_LT((a1.project(x).point - r1.project(x).point).norm(), 1e-9 * s);
+  EXPECT_LT((a2.project(x).point - r2.project(x).point).norm(), 1e-9 * s);
+}
+
+// S_t1 over cell representatives where its cells (t1 / 3.75) make the fits a quarter lighter:
+// at t1 = 9 s on noisy input, not at 3 s; the result still gains what the larger t1 gains.
+TEST(NLPSS, FineSurfaceOverCellsWhereT1SpansManySpacings)
+{
+  const Mesh mesh = make_shape("dimpled_sphere");
+  const Ground_truth gt(mesh);
+  const Point_list pts = sample(mesh, 20000, 0.01 * bbox_diagonal(mesh), 9);
+  const auto samples = make_samples(pts);
+  auto run = [&](double t1, std::size_t& fine_size) {
+    Parameters prm;
+    prm.t1 = Length::spacings(t1);
+    const NLPSS s(samples, prm);
+    fine_size = s.fine_surface().samples().size();
+    double mass = 0;
+    for (std::size_t j = 0; j < fine_size; ++j) mass += s.fine_surface().samples().mass(j);
+    EXPECT_EQ(mass, double(samples->size()));
+    return gt.errors(as_points(pts, filtered(s))).rms;
+  };
+  std::size_t at9 = 0, at3 = 0;
+  const double e9 = run(9, at9), e3 = run(3, at3);
+  std::printf("sigma 1 %%: t1 = 9 s over %zu cells RMS %.5g; t1 = 3 s over %zu samples RMS %.5g\n", at9, e9, at3, e3);
+  EXPECT_LE(4 * at9, 3 * samples->size());
+  EXPECT_EQ(at3, samples->size());
+  EXPECT_LT(e9, 0.9 * e3);
 }
 
 TEST(NLPSS, RejectsBadParameters)

@@ -8,6 +8,7 @@
 // no similar patch is found) and reported by `nlpss info`.
 
 #include <CGAL/PSS_sample_set_3.h>
+#include <CGAL/NLPSS/parameters.h>
 #include <CGAL/NLPSS/internal/Local_PSS_base.h>
 #include <CGAL/NLPSS/internal/parallel_for.h>
 
@@ -57,6 +58,9 @@ struct Scale_selection
   std::size_t queries = 0;          ///< number of query samples scored
   bool automatic = true;            ///< false: the scale was given, only scored
 };
+
+/// The largest default candidate of `select_local_scale()`, in average spacings.
+constexpr double largest_local_scale_candidate = 32;
 
 namespace internal {
 
@@ -195,7 +199,62 @@ inline std::vector<std::size_t> query_samples(std::size_t N, std::size_t count)
   return q;
 }
 
+// About `count` samples of S, every k-th by distance to the centroid: spread over the surface,
+// and the same samples for a rotated, scaled, translated or reordered copy of the input.
+inline std::vector<std::size_t> spread_samples(const PSS_sample_set_3& S, std::size_t count)
+{
+  const std::size_t N = S.size();
+  std::vector<std::pair<double, std::uint32_t>> key(N);
+  for (std::size_t i = 0; i < N; ++i) key[i] = {(S.point(i) - S.centroid()).squaredNorm(), std::uint32_t(i)};
+  std::sort(key.begin(), key.end());
+  std::vector<std::size_t> r;
+  for (const std::size_t k : query_samples(N, count)) r.push_back(key[k].second);
+  return r;
+}
+
+// Candidate scales from 2 average spacings up to `largest` spacings, in ratio sqrt 2.
+inline std::vector<double> candidate_scales(double spacing, double largest)
+{
+  std::vector<double> c;
+  for (double t = 2; t < largest * (1 + 1e-9); t *= std::sqrt(2.0)) c.push_back(t * spacing);
+  return c;
+}
+
 } // namespace internal
+
+/*!
+\ingroup PkgNLPSSRef
+\brief The scale of a local model chosen from the data alone: the cross-validated scale of
+`Scale_selection`, scored at `queries` samples whose footprints are their projections onto
+the model at the NLPSS's default coarse scale (`Parameters::t0`, 22 average spacings).
+
+Use it as `model.at_scale(NLPSS::Length::absolute(select_local_scale(model).scale))`; the
+scale `model` was built with is not used. `candidates` are absolute and increasing; by default
+2 to 32 average spacings in ratio sqrt 2. Throws `Invalid_parameter` for a non-positive or
+non-finite candidate.
+*/
+template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class LocalModel>
+Scale_selection select_local_scale(const LocalModel& model, std::vector<double> candidates = {},
+                                   std::size_t queries = 4000)
+{
+  const PSS_sample_set_3& S = model.samples();
+  if (candidates.empty()) candidates = internal::candidate_scales(S.average_spacing(), largest_local_scale_candidate);
+  for (const double t : candidates)
+    if (!(t > 0) || !std::isfinite(t)) throw Invalid_parameter("select_local_scale: candidate scales must be positive and finite");
+  std::sort(candidates.begin(), candidates.end());
+  const std::vector<std::size_t> q = internal::spread_samples(S, queries);
+  internal::Independent_normals normals;
+  normals.build<ConcurrencyTag>(S, 18);
+  const LocalModel pilot = model.at_scale(Parameters().t0);
+  std::vector<Vector3> base(q.size()), base_n(q.size());
+  internal::parallel_for<ConcurrencyTag>(q.size(), [&](std::size_t a) {
+    const PSS_projection c = pilot.project(S.point(q[a]));
+    const bool ok = c.point.allFinite() && c.normal.allFinite();
+    base[a] = ok ? c.point : S.point(q[a]);
+    base_n[a] = ok ? c.normal : S.normal(q[a]);
+  });
+  return internal::select_scale<ConcurrencyTag>(model, candidates, q, base, base_n, normals);
+}
 } // namespace NLPSS
 } // namespace CGAL
 

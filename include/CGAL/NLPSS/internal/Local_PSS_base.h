@@ -7,6 +7,8 @@
 #include <CGAL/NLPSS/Length.h>
 #include <CGAL/NLPSS/internal/Algebraic_sphere.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -171,9 +173,11 @@ struct Cell_downdate
   double mass = 0;
 };
 
-inline Cell_downdate& current_cell_downdate()
+// The calling thread's cell downdates: one per set of cell representatives (S_t0's and
+// S_t1's can both be over cells), each applied to the fits over its set only.
+inline std::array<Cell_downdate, 2>& current_cell_downdates()
 {
-  thread_local Cell_downdate d;
+  thread_local std::array<Cell_downdate, 2> d;
   return d;
 }
 
@@ -195,12 +199,17 @@ inline Cell_downdate cell_without(const PSS_sample_set_3& cells, std::uint32_t c
   return d;
 }
 
-// Sets the calling thread's cell downdate for a scope.
+// Sets the calling thread's cell downdate of one set for a scope (in the slot of that set,
+// else in a free one, else in the second).
 struct Cell_downdate_context
 {
-  Cell_downdate previous;
-  explicit Cell_downdate_context(const Cell_downdate& d) : previous(current_cell_downdate()) { current_cell_downdate() = d; }
-  ~Cell_downdate_context() { current_cell_downdate() = previous; }
+  std::array<Cell_downdate, 2> previous;
+  explicit Cell_downdate_context(const Cell_downdate& d) : previous(current_cell_downdates())
+  {
+    std::array<Cell_downdate, 2>& a = current_cell_downdates();
+    (a[0].set == d.set || a[0].set == nullptr ? a[0] : a[1]) = d;
+  }
+  ~Cell_downdate_context() { current_cell_downdates() = previous; }
   Cell_downdate_context(const Cell_downdate_context&) = delete;
   Cell_downdate_context& operator=(const Cell_downdate_context&) = delete;
 };
@@ -335,7 +344,8 @@ public:
     nb.d2.resize(found.size());
     nb.n.resize(found.size());
     nb.m.resize(found.size());
-    const Cell_downdate& down = current_cell_downdate();
+    const std::array<Cell_downdate, 2>& downdates = current_cell_downdates();
+    const Cell_downdate& down = downdates[0].set == &S ? downdates[0] : downdates[1];
     const std::uint32_t replaced = down.set == &S ? down.index : std::uint32_t(-1);
     std::size_t k = 0;
     for (std::size_t i = 0; i < found.size(); ++i) {
