@@ -54,7 +54,7 @@ T_START=$(date +%s)
 MESHES="stanford_bunny/reconstruction/bun_zipper.ply cgal/meshes/elephant.off cgal/meshes/fandisk.off"
 if [ $QUICK = 1 ]; then
   N=20000
-  LOCAL="methods=nlpss,nlbest,apss,rimls,jet,twostep,pcl scales=4,6,9 jet_k=24,48 two_scales=2,4 pcl_r=4,9 nl_t0=9,15"
+  LOCAL="methods=nlpss,nlbest,apss,apss_auto,rimls,jet,twostep,pcl scales=4,6,9 jet_k=24,48 two_scales=2,4 pcl_r=4,9 nl_t0=9,15"
   WITH_PAPER="$LOCAL"
   WITH_NLBEST="$LOCAL"
   # case list: "shape sigma [paper|nlbest|fine] extra-keys" (paper: with the paper formulation
@@ -67,7 +67,7 @@ else
   # Equal-effort sweeps: 4 scales per local model, for the two-step baseline, PCL's MLS and
   # NLPSS's t0 (nlbest, the defaults' t0 = 22 s among them); jet 3 k x 2 iterations,
   # bilateral 3 k x 3.
-  LOCAL="methods=nlpss,spss,imls,apss,rimls,hpss,jet,bilateral,twostep,pcl scales=4,6,9,14"
+  LOCAL="methods=nlpss,spss,imls,apss,apss_auto,rimls,hpss,jet,bilateral,twostep,pcl scales=4,6,9,14"
   WITH_NLBEST="${LOCAL/methods=nlpss,/methods=nlpss,nlbest,}"
   WITH_PAPER="${LOCAL/methods=nlpss,/methods=nlpss,nlbest,paper,}"
   # Every shape at the three sigmas, then non-uniform sampling (10:1) of the procedural shapes

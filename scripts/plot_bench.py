@@ -38,7 +38,7 @@ if os.path.exists(acc_path):
             r[k] = float(r[k])
         if r["role"] == "input":
             c["input"] = r
-        elif r["role"] == "best":
+        elif r["role"] in ("best", "auto"):  # auto: a local model at its cross-validated scale
             c[r["method"]] = r
         else:
             sweeps[(r["case"], r["method"])].append(r)
@@ -152,6 +152,20 @@ if cases:
                f"| {nl['rms'] / b['rms']:.2f} " if nl else "| | ")
             + ratio_cells(c.get("nlbest"), True) + ratio_cells(c.get("paper")) + ratio_cells(c.get("twostep"), True) + "|")
     lines.append("")
+    if any("apss_auto" in c for c in cases.values()):
+        # Automatic against automatic: what a user gets without a ground truth to tune on.
+        lines.append("### Automatic against automatic: NLPSS defaults and APSS at its cross-validated scale "
+                     "(select_local_scale; % of the bbox diagonal)\n")
+        lines.append("| case | APSS automatic: RMS (t) | its ratio to the best swept APSS | NLPSS defaults RMS | NLPSS / APSS automatic |")
+        lines.append("|---|---|---|---|---|")
+        for k, c in cases.items():
+            a, nl, ba = c.get("apss_auto"), c.get("nlpss"), c.get("apss")
+            if not a:
+                continue
+            lines.append(row_label(k) + f"{pc(a, c['diag']):.3f} ({a['params']}) | "
+                         + (f"{a['rms'] / ba['rms']:.3f}" if ba else "") + " | "
+                         + (f"{pc(nl, c['diag']):.3f} | {nl['rms'] / a['rms']:.2f}" if nl else " | ") + " |")
+        lines.append("")
     lines.append("### Best RMS of every method (% of the bbox diagonal; best swept setting)\n")
     ms = [m for m in NL + LOCAL + TWO if any(m in c for c in cases.values())]
     lines.append("| case | " + " | ".join(LABEL[m] for m in ms) + " |")
