@@ -657,8 +657,9 @@ private:
     // t1 follows the noise, and at 413k noisy samples (t1 = 7.5 s at t0 = 15 s) the 25 fine
     // fits of every patch ran over about 400 samples each. Measured there (dimpled sphere,
     // sigma 0.5 %): cells of t1 / 7.5 are 0.89 times as many as the samples (not used), of
-    // t1 / 3.75 0.57 times, the construction 10-20 % faster (a drifting machine) and the RMS -0.2 %; of
-    // t1 / 2.5 0.32 times, RMS -1.2 %. Cells of less than half a spacing are not tried (at
+    // t1 / 3.75 0.57 times (0.48 with cells split by normal cones): the construction 80.3 ->
+    // 73.1 s side by side, RMS -0.4 %; of t1 / 2.5 0.32 times, RMS -1.2 %, not measurably
+    // faster. Cells of less than half a spacing are not tried (at
     // t1 = 3 s, the default on clean input, they are 0.8 s).
     void fine_over_cells()
     {
