@@ -171,8 +171,8 @@ public:
   {
     // Bins by cones rather than by the axis and sign of a normal's largest coordinate: with
     // estimated normals a sheet whose normal is near a diagonal had its cubes split in two or
-    // three (at 50k the fine cells of t1 / 3.75 were 16 % more; RMS on the 29 benchmark
-    // cases -3.5 % (elephant, sigma 1 %) to +0.6 % (ridged torus, 0.5 %), lower in 21).
+    // three (at 413k the fine cells of t1 / 3.75 were 19 % more; with them, RMS on the 29
+    // benchmark cases -3.5 % (elephant, sigma 1 %) to +0.6 % (ridged torus, 0.5 %), lower in 21).
     std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(S.size());
     for (std::size_t i = 0; i < S.size(); ++i) {
       const Vector3 c = (S.point(i) - S.bbox_min()) / cell;
