@@ -150,7 +150,7 @@ TEST(AllModels, LocalScaleIsCrossValidated)
   const double sp = samples->average_spacing();
   auto check = [&](const char* name, auto model) {
     double best = 1e300, best_t = 0;
-    for (double t : {3, 4, 5, 6, 7, 8, 10, 12, 15, 19}) {
+    for (double t : {4, 5, 6, 7, 8, 10, 12}) {  // the best is 7-8 s for both models
       const double e = rms_after_projection(model.at_scale(Length::spacings(t)), pts, gt);
       if (e < best) { best = e; best_t = t; }
     }
@@ -167,7 +167,12 @@ TEST(AllModels, LocalScaleIsCrossValidated)
   };
   check("APSS", CGAL::APSS_surface_3<K>(samples, Length::spacings(1)));
   check("RIMLS", CGAL::RIMLS_surface_3<K>(samples, Length::spacings(1)));
+}
 
+// The selection on a smooth shape, and its checks of the candidates (cheap: also run under
+// the sanitizers, which skip the sweep above).
+TEST(AllModels, LocalScaleSelectionPrefersLargeScalesOnASphereAndChecksCandidates)
+{
   Noisy_case c("sphere");
   const CGAL::APSS_surface_3<K> apss(c.samples, Length::spacings(1));
   const double chosen = CGAL::NLPSS::select_local_scale<CGAL::Sequential_tag>(apss).scale / c.samples->average_spacing();
