@@ -530,6 +530,41 @@ TEST(NLPSS, PooledNeighbourSearchGivesTheKdTreeFits)
   EXPECT_GT(pooled, 100);  // most fits came from the pool
 }
 
+// Every sample set has its own fit view: leaving a sample out of one set neither hides another
+// set's candidate pool nor changes that set's fits, and the views are restored in order.
+TEST(NLPSS, FitViewsArePerSampleSet)
+{
+  const Mesh mesh = make_shape("bumpy_sphere");
+  const Point_list pts = sample(mesh, 4000, 0.003 * bbox_diagonal(mesh), 6);
+  const auto a = make_samples(pts);
+  const auto b = CGAL::PSS_sample_set_3::cell_representatives(*a, 2 * a->average_spacing());
+  namespace I = CGAL::NLPSS::internal;
+  const double s = a->average_spacing();
+  const CGAL::APSS_surface_3<K> on_a(a, Length::spacings(4));
+  const CGAL::APSS_surface_3<K> on_b = on_a.over(b, 4 * s);
+  const Vector3 x = a->point(7);
+  const double fa = on_a.evaluate(x).value, fb = on_b.evaluate(x).value;
+  I::Neighbor_pool pool;
+  std::vector<CGAL::NLPSS::Neighbor> found;
+  pool.fill(*b, x, 8 * s, found);
+  {
+    const I::Fit_context pooled(*b, pool);
+    EXPECT_EQ(I::fit_view_of(*b).pool, &pool);
+    {
+      const I::Fit_context left_out(*a, 7);  // leaves sample 7 of a out, keeps b's pool
+      EXPECT_EQ(I::fit_view_of(*b).pool, &pool);
+      EXPECT_EQ(I::fit_view_of(*a).left_out, 7u);
+      EXPECT_EQ(I::fit_view_of(*b).left_out, std::uint32_t(-1));
+      EXPECT_NEAR(on_b.evaluate(x).value, fb, 1e-12 * s);
+      EXPECT_GT(std::abs(on_a.evaluate(x).value - fa), 0.0);  // sample 7 lies in x's support
+    }
+    EXPECT_EQ(I::fit_view_of(*a).left_out, std::uint32_t(-1));
+    EXPECT_EQ(I::fit_view_of(*b).pool, &pool);
+  }
+  EXPECT_EQ(I::fit_view_of(*b).pool, nullptr);
+  EXPECT_EQ(on_a.evaluate(x).value, fa);
+}
+
 // S_t0 over cell representatives: masses add up to the sample count, the representatives lie
 // among their samples, and the result stays close to S_t0 over the samples.
 TEST(NLPSS, CoarseSurfaceOverCellRepresentatives)

@@ -88,8 +88,9 @@ struct Neighborhood
 // Fit_context guard: by default every sample with its own normal. Leave-one-out and
 // cross-validation change it: one sample can be left out (its descriptor must not contain its
 // own noise), and the normals can be replaced by another array, itself with a few per-sample
-// overrides (normals estimated without the left-out sample, see Scale_selection.h). Fits over
-// another sample set (the coarse surface's cell representatives) are not affected.
+// overrides (normals estimated without the left-out sample, see Scale_selection.h), and the
+// neighbours can come from a candidate pool. Every sample set has its own view (see
+// Fit_context).
 // A pool of candidate neighbours: every sample of the set within `radius` of `center`. A fit
 // at q whose support ball lies inside the pool's ball selects its neighbours from the pool
 // instead of searching the kd-tree (the same samples); the fits of one patch descriptor share
@@ -144,18 +145,30 @@ struct Fit_view
   const Neighbor_pool* pool = nullptr;
 };
 
-inline Fit_view& current_fit_view()
+// The calling thread's views, one per sample set whose fits it changes (a sample left out of
+// the input set while the coarse and fine fits over their cell representatives search their
+// own candidate pools): three slots, free ones with a null set.
+inline std::array<Fit_view, 3>& current_fit_views()
 {
-  thread_local Fit_view view;
-  return view;
+  thread_local std::array<Fit_view, 3> views;
+  return views;
+}
+
+// What the calling thread's fits over `set` see (the default view if none was set).
+inline const Fit_view& fit_view_of(const PSS_sample_set_3& set)
+{
+  static const Fit_view none;
+  for (const Fit_view& v : current_fit_views())
+    if (v.set == &set) return v;
+  return none;
 }
 
 // The samples of `set` strictly closer than r to c, from the thread's candidate pool where its
 // ball holds the query's (the kd-tree's answer, in the pool's order), else from the kd-tree.
 inline void samples_within(const PSS_sample_set_3& set, const Vector3& c, double r, std::vector<Neighbor>& out)
 {
-  const Fit_view& view = current_fit_view();
-  if (!(view.set == &set && view.pool && r <= view.pool->radius - (c - view.pool->center).norm())) {
+  const Fit_view& view = fit_view_of(set);
+  if (!(view.pool && r <= view.pool->radius - (c - view.pool->center).norm())) {
     set.radius_search(c, r, out);
     return;
   }
@@ -214,31 +227,48 @@ struct Cell_downdate_context
   Cell_downdate_context& operator=(const Cell_downdate_context&) = delete;
 };
 
+// Sets the calling thread's view of one sample set for a scope (in the slot of that set, else
+// in a free one, else in the last). One view per set: while a sample is left out of the input
+// set, the coarse fits over cell representatives keep their candidate pool (with a single
+// view they lost it, and the coarse fit at every patch's base point searched the kd-tree: at
+// 413k samples the patches' kd-tree searches 4.3 -> 1.7 % of the profile; the construction's
+// time did not change measurably).
 struct Fit_context
 {
-  Fit_view previous;
-  explicit Fit_context(const Fit_view& v) : previous(current_fit_view()) { current_fit_view() = v; }
+  std::array<Fit_view, 3> previous;
+  explicit Fit_context(const Fit_view& v) : previous(current_fit_views()) { slot(v.set) = v; }
   // Leave-one-out of sample i of `set` (none for std::size_t(-1)), the samples' normals, the
   // current candidate pool kept.
-  Fit_context(const PSS_sample_set_3& set, std::size_t i) : previous(current_fit_view())
+  Fit_context(const PSS_sample_set_3& set, std::size_t i) : previous(current_fit_views())
   {
     Fit_view v;
     v.set = &set;
     v.left_out = std::uint32_t(i);
-    if (previous.set == &set) v.pool = previous.pool;
-    current_fit_view() = v;
+    v.pool = fit_view_of(set).pool;
+    slot(&set) = v;
   }
   // The current view of `set` (left-out sample, normals) with the candidate pool `pool`.
-  Fit_context(const PSS_sample_set_3& set, const Neighbor_pool& pool) : previous(current_fit_view())
+  Fit_context(const PSS_sample_set_3& set, const Neighbor_pool& pool) : previous(current_fit_views())
   {
-    Fit_view v = previous.set == &set ? previous : Fit_view();
+    Fit_view v = fit_view_of(set);
     v.set = &set;
     v.pool = &pool;
-    current_fit_view() = v;
+    slot(&set) = v;
   }
-  ~Fit_context() { current_fit_view() = previous; }
+  ~Fit_context() { current_fit_views() = previous; }
   Fit_context(const Fit_context&) = delete;
   Fit_context& operator=(const Fit_context&) = delete;
+
+private:
+  static Fit_view& slot(const PSS_sample_set_3* set)
+  {
+    std::array<Fit_view, 3>& a = current_fit_views();
+    for (Fit_view& v : a)
+      if (v.set == set) return v;
+    for (Fit_view& v : a)
+      if (v.set == nullptr) return v;
+    return a.back();
+  }
 };
 
 /*
@@ -303,8 +333,7 @@ public:
     thread_local std::vector<Neighbor> found;
     thread_local std::vector<double> dist;
     const PSS_sample_set_3& S = *m_samples;
-    static const Fit_view none;
-    const Fit_view& view = current_fit_view().set == &S ? current_fit_view() : none;
+    const Fit_view& view = fit_view_of(S);
     double r = m_t;
     nb.flags = 0;
     auto search = [&](double radius) { samples_within(S, q, radius, found); };
@@ -426,9 +455,9 @@ public:
     // far less than t / 4), so a pool of the samples within 1.25 t of x holds every support
     // (a grown support searches the kd-tree itself).
     const PSS_sample_set_3& S = *m_samples;
-    const Fit_view& view = current_fit_view();
+    const Fit_view& view = fit_view_of(S);
     const double R = projection_pool_radius * m_t;
-    const bool pooled = view.set == &S && view.pool && view.pool->radius - (x - view.pool->center).norm() >= R;
+    const bool pooled = view.pool && view.pool->radius - (x - view.pool->center).norm() >= R;
     thread_local Neighbor_pool pool;
     thread_local std::vector<Neighbor> found;
     std::optional<Fit_context> context;
