@@ -124,18 +124,21 @@ done
 rm -f "$OUT/tp.tmp"
 
 # ---- meshing: Poisson (CGAL's defaults) on the raw points, NLPSS as `nlpss reconstruct` meshes it
-# (Mesh_3, interpolated evaluation, default criteria); mesh RMS over 50 000 points on the faces ----
+# (Mesh_3, interpolated evaluation, default criteria), and the Poisson pipelines: Poisson on the
+# points filtered by NLPSS (`nlpss reconstruct --mesher poisson`) or by APSS at its
+# cross-validated scale (build_s: the filtering); mesh RMS over 50 000 points on the faces ----
 MESH_CSV="$OUT/meshing.csv"
 if [ $RESUME = 0 ] || [ ! -s "$MESH_CSV" ]; then
   echo "method,N,build_s,mesh_s,total_s,vertices,face_rms_pc,filtered_rms_pc,us_per_eval_1thread,peak_kib" >"$MESH_CSV"; fi
 for n in "${MESH_SIZES[@]}"; do
-  for model in poisson nlpss; do
+  for model in poisson nlpss nlpss_poisson apss_poisson; do
     if grep -q "^$model,$n," "$MESH_CSV"; then echo "== meshing $model N=$n: done already"; continue; fi
     echo "== meshing $model N=$n ($(date -u +%H:%M:%S))"
     /usr/bin/time -f "%M" -o "$OUT/time.tmp" "$REC" "$n" shape=dimpled_sphere model=$model eval=interpolated mesher=m3 >"$OUT/mesh.tmp"
     peak=$(tail -1 "$OUT/time.tmp")
     awk -v m=$model -v n="$n" -v peak="$peak" '{ for (i = 1; i < NF; i++) v[$i] = $(i + 1) } END {
-        if (m == "poisson") printf "%s,%s,,,%s,%s,%s,,,%s\n", m, n, v["total_s"], v["vertices"], v["face_rms_pc"], peak
+        if (m ~ /poisson/) printf "%s,%s,%s,,%s,%s,%s,%s,,%s\n", m, n, v["filter_s"], v["total_s"], v["vertices"], v["face_rms_pc"],
+                                  v["filtered_rms_pc"], peak
         else printf "%s,%s,%s,%s,%.2f,%s,%s,%s,%.2f,%s\n", m, n, v["build_s"], v["mesh_s"], v["build_s"] + v["mesh_s"],
                     v["vertices"], v["face_rms_pc"], v["filtered_rms_pc"], 1e6 / v["evals_per_s_1thread"], peak }' \
       "$OUT/mesh.tmp" | tee -a "$MESH_CSV"

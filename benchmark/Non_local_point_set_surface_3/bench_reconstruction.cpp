@@ -3,16 +3,22 @@
 //
 // Reconstruction benchmark: evaluations per second of the implicit function and meshing time
 // of nlpss_surface_reconstruction_delaunay, on noisy samples of a ground-truth shape.
-//   bench_reconstruction N [shape=bumpy_sphere|mesh:PATH] [sigma=0.5] [model=nlpss|apss|poisson] [mesher=sm|m3]
+//   bench_reconstruction N [shape=bumpy_sphere|mesh:PATH] [sigma=0.5]
+//                          [model=nlpss|apss|poisson|nlpss_poisson|apss_poisson] [mesher=sm|m3]
 //                          [eval=exact|interpolated] [radius=4] [distance=0.15] [error=distance/5] [evals=2000] [mesh=0|1]
 //                          [out=FILE.off]
-// model=poisson: CGAL's poisson_surface_reconstruction_delaunay on the raw points, its defaults.
+// model=poisson: CGAL's poisson_surface_reconstruction_delaunay on the raw points, its defaults;
+// nlpss_poisson, apss_poisson: the same on the points filtered by NLPSS (the filtering
+// defaults) or by APSS at its cross-validated scale (positions and normals).
 // The mesh RMS is over 50 000 points sampled on the faces (and over the vertices); for NLPSS,
 // the RMS of its filtered samples is printed beside it.
 // One line per measurement, "key value" pairs, for scripts/bench.sh.
 #include <CGAL/APSS_surface_3.h>
 #include <CGAL/Non_local_point_set_surface_3.h>
+#include <CGAL/NLPSS/Scale_selection.h>
+#include <CGAL/nlpss_point_set_processing.h>
 #include <CGAL/nlpss_surface_reconstruction_delaunay.h>
+#include <CGAL/point_set_surface_projection.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/Polygon_mesh_processing/distance.h>
 #include <CGAL/compute_average_spacing.h>
@@ -128,11 +134,32 @@ int main(int argc, char** argv)
                 kv["sigma"].c_str(), kv["model"].c_str(), kv["eval"].c_str());
   try {
     const auto t = Clock::now();
-    if (kv["model"] == "poisson") {
-      // As CGAL's example: the average spacing over 6 neighbours, the default criteria.
-      const double spacing = CGAL::compute_average_spacing<CGAL::Sequential_tag>(pts, 6, np());
+    const std::string& model = kv["model"];
+    if (model == "poisson" || model == "nlpss_poisson" || model == "apss_poisson") {
+      Point_list input = pts;
+      if (model != "poisson") {  // filtered first, positions and normals
+        bool ok = true;
+        if (model == "nlpss_poisson") {
+          ok = bool(CGAL::nlpss_smooth_point_set<CGAL::Parallel_tag>(input, CGAL::NLPSS::Parameters(), np()));
+        } else {
+          const CGAL::APSS_surface_3<K> apss(samples, CGAL::NLPSS::Length::spacings(1));
+          const double ta = CGAL::NLPSS::select_local_scale<CGAL::Parallel_tag>(apss).scale;
+          ok = CGAL::project_onto_point_set_surface<CGAL::Parallel_tag>(input, apss.at_scale(CGAL::NLPSS::Length::absolute(ta)), np());
+        }
+        if (!ok) { std::fprintf(stderr, "filtering failed\n"); return 1; }
+        double r2 = 0;
+        for (const auto& p : input) r2 += std::pow(gt.distance(p.first), 2);
+        std::printf("%s filter_s %.2f filtered_rms_pc %.4f\n", label, since(t), 100 * std::sqrt(r2 / double(input.size())) / diag);
+      }
+      // As CGAL's example: the average spacing over 6 neighbours, the default criteria; for the
+      // filtered points the facet distance of `nlpss reconstruct --mesher poisson` (0.15
+      // spacings instead of 0.375, see examples/.../nlpss_cli_reconstruct.h).
+      const double spacing = CGAL::compute_average_spacing<CGAL::Sequential_tag>(input, 6, np());
+      const double distance = model == "poisson" ? 0.375 : 0.15;
       CGAL::Surface_mesh<Point> mesh;
-      if (!CGAL::poisson_surface_reconstruction_delaunay(pts.begin(), pts.end(), point_map(), normal_map(), mesh, spacing)) {
+      CGAL::get_default_random() = CGAL::Random(0);  // the mesher's initial points: reproducible
+      if (!CGAL::poisson_surface_reconstruction_delaunay(input.begin(), input.end(), point_map(), normal_map(), mesh, spacing,
+                                                         20.0, 30.0, distance)) {
         std::fprintf(stderr, "Poisson failed\n");
         return 1;
       }

@@ -33,8 +33,9 @@ if(BUILD_TESTING)
 endif()
 
 # The reconstruction examples: one call; make_surface_mesh on the implicit function; parallel
-# Mesh_3. Each runs on its built-in samples in the test suite (label "examples").
-foreach(example nlpss_surface_reconstruction nlpss_surface_mesher nlpss_mesh_3)
+# Mesh_3; NLPSS filtering and CGAL's Poisson. Each runs on its built-in samples in the test
+# suite (label "examples").
+foreach(example nlpss_surface_reconstruction nlpss_surface_mesher nlpss_mesh_3 nlpss_poisson_reconstruction)
   add_executable(${example} ${example}.cpp)
   target_link_libraries(${example} PRIVATE CGAL::Non_local_point_set_surface_3)
   if(BUILD_TESTING)

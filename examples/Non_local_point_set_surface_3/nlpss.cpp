@@ -20,6 +20,7 @@
 #include <tbb/global_control.h>
 #endif
 
+#include <chrono>
 #include <iomanip>
 #include <memory>
 #include <numeric>
@@ -114,6 +115,18 @@ LM local_model(const Options& o, const std::shared_ptr<const CGAL::PSS_sample_se
   say("local scale t = " + fmt(sel.scale) + " (" + fmt(sel.scale / samples->average_spacing()) + " s, cross-validated)");
   if (selection) *selection = sel;
   return model.at_scale(CGAL::NLPSS::Length::absolute(sel.scale));
+}
+
+// `reconstruct --mesher poisson`: CGAL's Poisson reconstruction of the filtered samples.
+int write_poisson_mesh(const Options& o, const std::vector<Point_with_normal>& filtered)
+{
+  say("meshing the filtered samples with CGAL's Poisson reconstruction (no progress report)");
+  const auto t = std::chrono::steady_clock::now();
+  Mesh mesh;
+  const std::string summary = poisson_mesh(filtered, mesh, o.seed);
+  write_mesh(o.out, mesh, o.ascii);
+  say("wrote " + o.out + " (" + summary + ", " + fmt(std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count()) + " s)");
+  return EXIT_OK;
 }
 
 Reconstruction_options mesh_options(const Options& o)
@@ -215,7 +228,7 @@ int run(const Options& o, Point_set& ps, bool had_normals)
   // ---- the local model alone --------------------------------------------------------------
   if (o.local) {
     const LM surface = local_model<LM>(o, samples);
-    if (o.command == "reconstruct") {
+    if (o.command == "reconstruct" && o.mesher != "poisson") {
       Mesh mesh;
       Progress progress("meshing the local surface");
       const std::string summary = reconstruct_mesh(Any_surface(surface, surface.scale()), mesh, mesh_options(o), progress);
@@ -226,6 +239,7 @@ int run(const Options& o, Point_set& ps, bool had_normals)
     }
     std::vector<double> m;
     std::vector<Point_with_normal> proj = local_projections(surface, ps, m);
+    if (o.command == "reconstruct") return write_poisson_mesh(o, proj);
     std::vector<double> score(N);
     for (std::size_t i = 0; i < N; ++i) score[i] = std::abs(m[i]);
     if (o.command == "smooth") {
@@ -265,7 +279,7 @@ int run(const Options& o, Point_set& ps, bool had_normals)
       ", l = " + fmt(op->patch_size()) + ", n = " + std::to_string(op->patch_resolution()) + ", h = " + fmt(op->h()) +
       " (" + fmt(build_progress.seconds()) + " s)");
 
-  if (o.command == "reconstruct") {
+  if (o.command == "reconstruct" && o.mesher != "poisson") {
     Mesh mesh;
     Progress progress("meshing the NLPSS");
     const std::string summary = reconstruct_mesh(Any_surface(*op, op->t0()), mesh, mesh_options(o), progress);
@@ -292,11 +306,11 @@ int run(const Options& o, Point_set& ps, bool had_normals)
   std::vector<double> similarity;
   if (o.similarity_to) similarity = op->weights_of_sample(std::size_t(*o.similarity_to));
 
-  if (o.command == "smooth" || o.command == "enhance") {
+  if (o.command == "smooth" || o.command == "enhance" || o.command == "reconstruct") {
     std::vector<Point_with_normal> v = copy_points(ps);
-    Progress progress(o.command == "smooth" ? "smoothing" : "enhancing");
+    Progress progress(o.command == "enhance" ? "enhancing" : "smoothing");
     const CGAL::NLPSS::Point_set_processing_result done =
-        o.command == "smooth" ? CGAL::nlpss_smooth_point_set<CT>(v, *op, pwn_np().callback(progress.callback()))
+        o.command != "enhance" ? CGAL::nlpss_smooth_point_set<CT>(v, *op, pwn_np().callback(progress.callback()))
                               : CGAL::nlpss_enhance_point_set<CT>(v, *op, *o.beta, pwn_np().callback(progress.callback()));
     if (!done) throw Interrupted();
     progress.finish();
@@ -311,6 +325,7 @@ int run(const Options& o, Point_set& ps, bool had_normals)
       say("held back " + std::to_string(done.held_back()) + " of " + std::to_string(N) + " samples at their input position: " + why +
           " (isolated outliers or stray layers; 'nlpss outliers --remove' first)");
     }
+    if (o.command == "reconstruct") return write_poisson_mesh(o, v);
   }
   std::vector<char> removed;
   if (o.command == "outliers") {

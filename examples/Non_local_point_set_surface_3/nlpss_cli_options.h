@@ -136,7 +136,8 @@ inline std::string command_help(const std::string& c)
   std::string u;
   if (c == "smooth") u = "Usage: nlpss smooth IN OUT [OPTIONS]\nProjects every sample onto the NLPSS (paper section IV.D), or onto the local model with --local.\n";
   else if (c == "reconstruct") u = "Usage: nlpss reconstruct IN MESH [OPTIONS]\nMeshes the zero set of the NLPSS (or of the local model with --local); MESH is .off, .ply or .obj.\n"
-                                   "  --mesher M           mesh_3 (default; parallel with TBB) or surface_mesher\n"
+                                   "  --mesher M           mesh_3 (default; parallel with TBB), surface_mesher, or poisson: filter\n"
+                                   "                       (as smooth: positions and normals), then CGAL's Poisson reconstruction\n"
                                    "  --evaluation E       f_NL off the samples: interpolated (default; from the samples' m_NL,\n"
                                    "                       about 15x faster meshing) or exact (eq. 11 at every mesher call)\n";
   else if (c == "enhance") u = "Usage: nlpss enhance IN OUT --beta B [OPTIONS]\nDetail enhancement (eq. 12): p = Pi^t0(p) + B m_NL(p) n; B > 1 enhances, B = 1 is smoothing.\n"
@@ -270,7 +271,8 @@ inline Options parse(int argc, char** argv)
     else if (a == "--remove" && o.command == "outliers") o.remove = flag();
     else if (a == "--mesher" && o.command == "reconstruct") {
       o.mesher = next();
-      if (o.mesher != "mesh_3" && o.mesher != "surface_mesher") throw Usage_error("unknown mesher '" + o.mesher + "' (mesh_3, surface_mesher)");
+      if (o.mesher != "mesh_3" && o.mesher != "surface_mesher" && o.mesher != "poisson")
+        throw Usage_error("unknown mesher '" + o.mesher + "' (mesh_3, surface_mesher, poisson)");
     }
     else if (a == "--evaluation" && o.command == "reconstruct") {
       o.evaluation = next();
@@ -303,10 +305,12 @@ inline Options parse(int argc, char** argv)
 }
 
 /// The library's parameters with the command line's overrides (t1 automatic unless given; the
-/// patch size follows t0 by default); `reconstruct` starts from `Parameters::for_meshing()`.
+/// patch size follows t0 by default); `reconstruct` starts from `Parameters::for_meshing()`,
+/// but with `--mesher poisson`, which filters the samples, from the filtering defaults.
 inline CGAL::NLPSS::Parameters make_parameters(const Options& o)
 {
-  CGAL::NLPSS::Parameters p = o.command == "reconstruct" ? CGAL::NLPSS::Parameters::for_meshing() : CGAL::NLPSS::Parameters();
+  const bool meshes_f = o.command == "reconstruct" && o.mesher != "poisson";
+  CGAL::NLPSS::Parameters p = meshes_f ? CGAL::NLPSS::Parameters::for_meshing() : CGAL::NLPSS::Parameters();
   if (o.t0) p.t0 = *o.t0;
   if (o.t1) p.t1 = *o.t1;
   if (o.patch_size) p.patch_size = *o.patch_size;
@@ -315,7 +319,7 @@ inline CGAL::NLPSS::Parameters make_parameters(const Options& o)
   if (o.fallback_scale) p.fallback_scale = *o.fallback_scale;
   p.exact_sum = o.exact;
   p.sum = o.sum == "exact" ? CGAL::NLPSS::Sum::exact : o.sum == "indexed" ? CGAL::NLPSS::Sum::indexed : CGAL::NLPSS::Sum::clustered;
-  if (o.command == "reconstruct")
+  if (meshes_f)
     p.evaluation = o.evaluation == "exact" ? CGAL::NLPSS::Evaluation::exact : CGAL::NLPSS::Evaluation::interpolated;
   return p;  // h needs the spacing: see resolve_h()
 }

@@ -144,6 +144,9 @@ run(outliers_remove_fmax 0 OUTPUT kept_f.ply ARGS outliers small.ply kept_f.ply 
 run(reconstruct_off 0 REGEX "vertices" OUTPUT mesh.off ARGS reconstruct small.ply mesh.off)
 run(reconstruct_local_obj 0 OUTPUT mesh.obj ARGS reconstruct small.ply mesh.obj --local --seed 7 --quiet)
 run(reconstruct_ply_surface_mesher 0 OUTPUT mesh.ply ARGS reconstruct small.ply mesh.ply --local --mesher surface_mesher --quiet)
+run(reconstruct_poisson 0 REGEX "closed; CGAL's Poisson over the filtered samples" OUTPUT mesh_poisson.off ARGS reconstruct small.ply mesh_poisson.off --mesher poisson)
+run(reconstruct_local_poisson 0 REGEX "CGAL's Poisson" OUTPUT mesh_local_poisson.ply ARGS reconstruct small.ply mesh_local_poisson.ply --local --t0 6x --mesher poisson)
+run(reconstruct_bad_mesher 2 REGEX "unknown mesher 'marching'" NO_OUTPUT mesh_bad_mesher.off ARGS reconstruct small.ply mesh_bad_mesher.off --mesher marching)
 run(reconstruct_exact_evaluation 0 OUTPUT mesh_exact.off ARGS reconstruct small.ply mesh_exact.off --evaluation exact --quiet)
 run(reconstruct_bad_evaluation 2 REGEX "unknown evaluation" NO_OUTPUT mesh_bad.off ARGS reconstruct small.ply mesh_bad.off --evaluation fast)
 
