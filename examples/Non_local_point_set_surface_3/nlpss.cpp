@@ -265,19 +265,29 @@ int run(const Options& o, Point_set& ps, bool had_normals)
   }
 
   // ---- non-local ----------------------------------------------------------------------------
-  Progress build_progress("building the NLPSS");
+  // One bar per command: smooth and enhance read the construction's results at the samples
+  // after it (about 0.1 % of its time), reconstruct's meshing phase has its own bar.
+  const bool projects = o.command == "smooth" || o.command == "enhance" || (o.command == "reconstruct" && o.mesher == "poisson");
+  Progress build_progress(o.command == "enhance" ? "enhancing" : projects ? "smoothing" : "building the NLPSS");
+  const double build_share = projects ? CGAL::NLPSS::construction_progress_share : 1.0;
+  const auto progress_between = [&build_progress](double a, double b) {
+    return std::function<bool(double)>([&build_progress, a, b](double f) { return build_progress(a + (b - a) * f); });
+  };
   std::optional<NL> op;
   try {
-    op.emplace(samples, prm, build_progress.callback());
+    op.emplace(samples, prm, progress_between(0, build_share));
   } catch (const CGAL::NLPSS::Operation_cancelled&) {
     throw Interrupted();
   } catch (const CGAL::NLPSS::Invalid_parameter& e) {
     throw Usage_error(e.what());
   }
-  build_progress.finish();
-  say("NLPSS over " + std::to_string(N) + " samples: s = " + fmt(s) + ", t0 = " + fmt(op->t0()) + ", t1 = " + fmt(op->t1()) +
-      ", l = " + fmt(op->patch_size()) + ", n = " + std::to_string(op->patch_resolution()) + ", h = " + fmt(op->h()) +
-      " (" + fmt(build_progress.seconds()) + " s)");
+  const std::string built = "NLPSS over " + std::to_string(N) + " samples: s = " + fmt(s) + ", t0 = " + fmt(op->t0()) +
+                            ", t1 = " + fmt(op->t1()) + ", l = " + fmt(op->patch_size()) + ", n = " +
+                            std::to_string(op->patch_resolution()) + ", h = " + fmt(op->h()) + " (" + fmt(build_progress.seconds()) + " s)";
+  if (!projects) {
+    build_progress.finish();
+    say(built);
+  }
 
   if (o.command == "reconstruct" && o.mesher != "poisson") {
     Mesh mesh;
@@ -308,12 +318,13 @@ int run(const Options& o, Point_set& ps, bool had_normals)
 
   if (o.command == "smooth" || o.command == "enhance" || o.command == "reconstruct") {
     std::vector<Point_with_normal> v = copy_points(ps);
-    Progress progress(o.command == "enhance" ? "enhancing" : "smoothing");
+    const auto rest = progress_between(build_share, 1);
     const CGAL::NLPSS::Point_set_processing_result done =
-        o.command != "enhance" ? CGAL::nlpss_smooth_point_set<CT>(v, *op, pwn_np().callback(progress.callback()))
-                              : CGAL::nlpss_enhance_point_set<CT>(v, *op, *o.beta, pwn_np().callback(progress.callback()));
+        o.command != "enhance" ? CGAL::nlpss_smooth_point_set<CT>(v, *op, pwn_np().callback(rest))
+                              : CGAL::nlpss_enhance_point_set<CT>(v, *op, *o.beta, pwn_np().callback(rest));
     if (!done) throw Interrupted();
-    progress.finish();
+    build_progress.finish();
+    say(built);
     set_points(ps, v);
     if (done.held_back() > 0) {
       const double bound = (o.command == "smooth" ? 1.0 : std::max(1.0, std::abs(*o.beta))) * done.t0;
@@ -348,6 +359,33 @@ int run(const Options& o, Point_set& ps, bool had_normals)
   write_point_set(o.out, ps, o.ascii);
   say("wrote " + o.out + " (" + std::to_string(ps.size()) + " samples)");
   return EXIT_OK;
+}
+
+// --render of a point set: the mesh of a 3 s APSS over the output's samples, as the benchmark's
+// renderings are made (scripts/render_cases.sh): shaded faces show the relief that unshaded
+// point sprites hide. The mesh is a temporary file.
+void render_point_set(const Options& o, const Point_set& ps)
+{
+  Mesh mesh;
+  try {
+    const auto samples = std::make_shared<const CGAL::PSS_sample_set_3>(ps, ps.parameters());
+    const CGAL::APSS_surface_3<K> apss(samples, CGAL::NLPSS::Length::spacings(3));
+    Progress progress("meshing for the rendering");
+    Reconstruction_options r;
+    r.seed = o.seed;
+    reconstruct_mesh(Any_surface(apss, apss.scale()), mesh, r, progress);
+  } catch (const CGAL::NLPSS::Invalid_point_set& e) {
+    throw Runtime_error("--render: no surface over '" + o.out + "': " + e.what());
+  }
+  const fs::path tmp = fs::temp_directory_path() / ("nlpss_render_" + std::to_string(::getpid()) + ".ply");
+  write_mesh(tmp.string(), mesh, false);
+  try {
+    render(tmp.string(), o.render);
+  } catch (...) {
+    fs::remove(tmp);
+    throw;
+  }
+  fs::remove(tmp);
 }
 
 int dispatch(const Options& o, Point_set& ps, bool had_normals)
@@ -395,7 +433,10 @@ int main(int argc, char** argv)
     bool had_normals = true;
     read_input(o.in, ps, had_normals);
     const int rc = dispatch(o, ps, had_normals);
-    if (rc == EXIT_OK && !o.render.empty()) render(o.out, o.render, o.command != "reconstruct");
+    if (rc == EXIT_OK && !o.render.empty()) {
+      if (o.command == "reconstruct") render(o.out, o.render);
+      else render_point_set(o, ps);
+    }
     return rc;
   } catch (const Usage_error& e) {
     std::cerr << "nlpss: error: " << e.what() << std::endl;

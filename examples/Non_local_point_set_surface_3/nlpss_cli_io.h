@@ -21,10 +21,12 @@
 #include <csignal>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <tuple>
@@ -89,9 +91,10 @@ public:
   bool operator()(double f)
   {
     if (g_interrupted) return false;
-    if (quiet_flag()) return true;
     f = std::clamp(f, 0.0, 1.0);
     const auto now = Clock::now();
+    if (trace()) *trace() << m_label << '\t' << std::chrono::duration<double>(now - m_start).count() << '\t' << f << '\n';
+    if (quiet_flag()) return true;
     const double since = std::chrono::duration<double>(now - m_last).count();
     if (since < (m_tty ? 0.1 : 5.0) && f < 1) return true;
     // A plain line every few seconds; the final one only after an earlier one.
@@ -120,6 +123,16 @@ public:
 
 private:
   using Clock = std::chrono::steady_clock;
+  // NLPSS_PROGRESS_LOG=FILE appends every call (label, seconds, fraction): how the bar's ETA
+  // is checked against the real run (doc/benchmarks.md).
+  static std::ofstream* trace()
+  {
+    static std::unique_ptr<std::ofstream> file = [] {
+      const char* path = std::getenv("NLPSS_PROGRESS_LOG");
+      return path && *path ? std::make_unique<std::ofstream>(path, std::ios::app) : nullptr;
+    }();
+    return file.get();
+  }
   static std::string duration(double s)
   {
     const long t = long(s + 0.5);
@@ -264,8 +277,8 @@ inline void write_point_set(const std::string& out, const Point_set& ps, bool as
 }
 
 // ---- rendering --------------------------------------------------------------------------
-/// Renders `file` (points or mesh) to `png` with f3d, under xvfb-run when there is no display.
-inline void render(const std::string& file, const std::string& png, bool points)
+/// Renders the mesh `file` to `png` with f3d, under xvfb-run when there is no display.
+inline void render(const std::string& file, const std::string& png)
 {
   auto quote = [](const std::string& s) {
     std::string r = "'";
@@ -275,7 +288,6 @@ inline void render(const std::string& file, const std::string& png, bool points)
   const bool display = std::getenv("DISPLAY") && *std::getenv("DISPLAY");
   std::string cmd = display ? "" : "xvfb-run -a -s '-screen 0 1280x1024x24' ";
   cmd += "f3d --quiet --resolution=1000,1000 --up=+Z --camera-azimuth-angle=30 --camera-elevation-angle=25 -a ";
-  cmd += points ? "-o --point-size=3 " : "";
   cmd += "--output=" + quote(png) + " " + quote(file) + " >/dev/null 2>&1";
   if (std::system(("command -v f3d >/dev/null 2>&1" + std::string(display ? "" : " && command -v xvfb-run >/dev/null 2>&1")).c_str()) != 0)
     throw Runtime_error("--render needs f3d" + std::string(display ? "" : " and xvfb-run") + " (apt-get install f3d xvfb xauth)");

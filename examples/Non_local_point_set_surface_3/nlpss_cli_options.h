@@ -93,7 +93,10 @@ inline const char* program_help()
 "\n"
 "Exit codes: 0 success; 1 data or run-time error (unreadable, malformed or empty input, no\n"
 "surface, inconsistently oriented normals, normal orientation failed, unwritable output); 2 usage error (unknown command or\n"
-"option, invalid value, OUT exists without --force); 130 interrupted (Ctrl-C).\n";
+"option, invalid value, OUT exists without --force); 130 interrupted (Ctrl-C).\n"
+"\n"
+"Progress: one bar per command with an ETA (a line every 5 s when stderr is not a terminal);\n"
+"NLPSS_PROGRESS_LOG=FILE appends every report to FILE (label, seconds, fraction).\n";
 }
 
 inline const char* common_options_help()
@@ -126,7 +129,8 @@ inline const char* common_options_help()
 "  --scalars            add per-sample properties: m (displacement), m_nl, confidence (the\n"
 "                       non-local share lambda), outlier_score\n"
 "  --similarity-to I    add the property similarity: non-local weight of every sample for sample I\n"
-"  --render PNG         render the output to PNG with f3d (headless under xvfb-run)\n"
+"  --render PNG         render the output to PNG with f3d (headless under xvfb-run): a mesh,\n"
+"                       or the mesh of a 3x APSS over the output samples\n"
 "  -h, --help           this help\n"
 "A length L is absolute (0.02) or a multiple of the average spacing s with the suffix x (15x).\n";
 }

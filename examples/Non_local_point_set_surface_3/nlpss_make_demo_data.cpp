@@ -18,6 +18,9 @@
 //       the malformed inputs of the driver's tests (see test_cli.cmake).
 //   nlpss_make_demo_data crop IN.ply OUT.ply --box X0,Y0,Z0,X1,Y1,Z1
 //       the samples of IN inside the box, with all their properties (close-up renderings).
+//   nlpss_make_demo_data scans DIR OUT.ply
+//       the Stanford bunny's raw range scans of DIR (its bun.conf) registered into one point
+//       set with jet normals (see bunny_range_scans), e.g. DIR = ../shared/data/stanford_bunny/scans.
 #include "nlpss_test_shapes.h"
 
 #include <CGAL/Point_set_3.h>
@@ -46,7 +49,8 @@ int usage()
                "       nlpss_make_demo_data truth OUT.off [--shape S]\n"
                "       nlpss_make_demo_data distance FILE... [--shape S]\n"
                "       nlpss_make_demo_data bad DIR\n"
-               "       nlpss_make_demo_data crop IN.ply OUT.ply --box X0,Y0,Z0,X1,Y1,Z1\n";
+               "       nlpss_make_demo_data crop IN.ply OUT.ply --box X0,Y0,Z0,X1,Y1,Z1\n"
+               "       nlpss_make_demo_data scans DIR OUT.ply\n";
   return 2;
 }
 
@@ -196,6 +200,19 @@ int main(int argc, char** argv)
     }
     if (files.empty()) return usage();
     if (cmd == "bad") { write_bad_inputs(files[0]); return 0; }
+    if (cmd == "scans") {
+      if (files.size() != 2) return usage();
+      const Point_list pts = bunny_range_scans(files[0]);
+      if (pts.empty()) throw std::runtime_error("cannot read the range scans of " + files[0] + "/bun.conf");
+      Point_set ps;
+      ps.add_normal_map();
+      for (const auto& p : pts) ps.insert(p.first, p.second);
+      std::ofstream os(files[1], std::ios::binary);
+      CGAL::IO::set_mode(os, CGAL::IO::BINARY);
+      if (!CGAL::IO::write_PLY(os, ps)) return 1;
+      std::cerr << "nlpss_make_demo_data: " << ps.size() << " samples of the merged range scans -> " << files[1] << "\n";
+      return 0;
+    }
     if (cmd == "crop") {
       if (files.size() != 2 || box.empty()) return usage();
       Point_set ps;

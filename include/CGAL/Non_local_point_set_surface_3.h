@@ -483,8 +483,6 @@ private:
 
     void build(const Callback& cb)
     {
-      // Progress: the stages' shares of the construction time, measured at 50k samples.
-      const double f_select = 0.05, f_base = f_select + (prm.two_stage ? 0.45 : 0.6), f_two = prm.two_stage ? 0.75 : f_base;
       base.resize(N); base_n.resize(N); base_flags.resize(N); disp.resize(N); value.resize(N);
       desc.assign(std::size_t(P) * N, 0.f);
       if (interpolated) base_fit.resize(N);
@@ -497,7 +495,8 @@ private:
       fine_over_cells();  // after the fallback, which was chosen among scales of fits over the samples
       exclusion = prm.exclusion_radius ? prm.exclusion_radius->resolve(S.average_spacing())
                                        : fine.scale() + patches.side() / std::sqrt(2.0);
-      if (cb && !cb(f_select)) throw NLPSS::Operation_cancelled();
+      const NLPSS::internal::Stage_callbacks stage(cb, predicted_stage_costs());
+      if (!stage.done(select_stage)) throw NLPSS::Operation_cancelled();
       const bool ok = NLPSS::internal::parallel_for<ConcurrencyTag>(
           N,
           [&](std::size_t i) {
@@ -524,7 +523,7 @@ private:
             const int centre = P / 2;
             value[i] = prm.estimator == NLPSS::Estimator::displacement ? disp[i] : -double(desc[std::size_t(centre) * N + i]);
           },
-          NLPSS::internal::sub_callback(cb, f_select, f_base));
+          stage[coarse_stage]);
       if (!ok) throw NLPSS::Operation_cancelled();
       estimate_noise();
       h = prm.h ? *prm.h : prm.h_factor * std::sqrt(2.0) * sigma_patch;
@@ -538,17 +537,16 @@ private:
         desc2.assign(std::size_t(P) * N, 0.f);
         const bool ok2 = NLPSS::internal::parallel_for<ConcurrencyTag>(
             stage1->block_count(), [&](std::size_t b) { stage1->block_mean_descriptors(b, base.data(), desc2.data()); },
-            NLPSS::internal::sub_callback(cb, f_base, f_two));
+            stage[first_sum_stage]);
         if (!ok2) throw NLPSS::Operation_cancelled();
         stage2 = NLPSS::internal::make_non_local_sum(sum_data(desc2, inv_h2_second), prm);
       }
       // The result at every sample: the non-local mean (eq. 5, 10) blended with the fallback.
       const NLPSS::internal::Non_local_sum& last = prm.two_stage ? *stage2 : *stage1;
-      const double f_sums = f_two + 0.7 * (1 - f_two), f_blend = f_sums + 0.8 * (1 - f_sums);
       std::vector<NLPSS::Weighted_sum> sums(N);
       if (!NLPSS::internal::parallel_for<ConcurrencyTag>(
               last.block_count(), [&](std::size_t b) { last.block_sums(b, base.data(), sums.data()); },
-              NLPSS::internal::sub_callback(cb, f_two, f_sums)))
+              stage[final_sum_stage]))
         throw NLPSS::Operation_cancelled();
       mnl.resize(N); lambda.resize(N); fb_value.resize(N); result.resize(N); result_n.resize(N);
       const bool ok3 = NLPSS::internal::parallel_for<ConcurrencyTag>(
@@ -572,7 +570,7 @@ private:
               result_n[i] = blend_normals(lambda[i], base_n[i], f.normal);
             }
           },
-          NLPSS::internal::sub_callback(cb, f_sums, f_blend));
+          stage[blend_stage]);
       if (!ok3) throw NLPSS::Operation_cancelled();
       // The normals of the result surface, at the fine scale (the scale of the relief the
       // patches see) up to 3 s: the results are denoised, and where the noise makes t1 larger
@@ -582,13 +580,45 @@ private:
       result_grid = std::make_shared<const NLPSS::internal::Fixed_radius_grid>(result, S.bbox_min(), normal_radius);
       if (!NLPSS::internal::parallel_for<ConcurrencyTag>(
               N, [&](std::size_t i) { result_n[i] = NLPSS::internal::height_field_normal(*result_grid, result[i], result_n[i]); },
-              NLPSS::internal::sub_callback(cb, f_blend, 1.0)))
+              stage[normal_stage]))
         throw NLPSS::Operation_cancelled();
       if (interpolated) {
         height.resize(N);
         for (std::size_t i = 0; i < N; ++i) height[i] = (result[i] - base[i]).dot(base_n[i]);
       }
       if (cb && !cb(1.0)) throw NLPSS::Operation_cancelled();
+    }
+
+    // Progress: the predicted cost of each stage of build(), once t1 and the fallback's scale
+    // are known (microseconds on the reference machine, 2 threads; only their ratios matter).
+    // Fitted to the stage times of seven runs, 50k-362k samples (four procedural shapes at
+    // sigma 0.25-0.5 %, a noise-free one, the merged bunny range scans), checked at P = 49,
+    // t0 = 15 s, one thread and the exact and indexed sums (doc/benchmarks.md, fourteenth run):
+    // the coarse stage's 25 fine fits per sample grow with (t1 / s)^2, the blend's fallback
+    // fits with (t_f / s)^2, the clustered sums cost a bounded amount per sample, the exact
+    // ones O(N^2 P). Known miss: on noise-free input the clustered sums are 4-8x cheaper than
+    // predicted (every patch alike: whole nodes).
+    enum Stage { select_stage, coarse_stage, first_sum_stage, final_sum_stage, blend_stage, normal_stage, stage_count };
+    std::vector<double> predicted_stage_costs() const
+    {
+      const double n = double(N), p = double(P), sp = work->average_spacing();
+      const double t1 = fine.scale() / sp, tf = fallback.scale() / sp;
+      auto sum_cost = [&](double per_sample, double per_pair) {
+        switch (prm.sum_policy()) {
+        case NLPSS::Sum::exact: return per_pair * p * n * n;
+        case NLPSS::Sum::indexed: return 8 * per_sample * n;  // 50k samples: 8.5x the clustered
+        case NLPSS::Sum::clustered: break;
+        }
+        return per_sample * n;
+      };
+      std::vector<double> c(stage_count);
+      c[select_stage] = 3e5 + 4 * n;
+      c[coarse_stage] = n * (7 + 0.031 * p * t1 * t1);
+      c[first_sum_stage] = prm.two_stage ? sum_cost(14 + 0.56 * p, 5.3e-4) : 0.0;
+      c[final_sum_stage] = sum_cost(7 + 0.44 * p, 2.0e-4);
+      c[blend_stage] = alpha > 0 ? n * (1 + 0.07 * tf * tf) : 0.1 * n;
+      c[normal_stage] = n;
+      return c;
     }
 
     // The descriptor that the final sum compares, for a point that is not a sample: its own

@@ -19,6 +19,11 @@
 
 namespace CGAL {
 namespace NLPSS {
+/// \ingroup PkgNLPSSAlgorithms
+/// The construction's share of the progress reported by a free function that builds its own
+/// operator: what follows it at the samples reads their results (0.03 of 26 s on the merged
+/// Stanford bunny range scans, 362k samples).
+constexpr double construction_progress_share = 0.998;
 
 /*!
 \ingroup PkgNLPSSAlgorithms
@@ -176,8 +181,8 @@ NLPSS::Point_set_processing_result nlpss_smooth_point_set(PointRange& points, co
   using GT = typename NLPSS::internal::Range_access<PointRange, NamedParameters>::Geom_traits;
   const auto cb = NLPSS::internal::get_callback(np);
   try {
-    const auto s = NLPSS::internal::build_operator<ConcurrencyTag, GT>(points, prm, np, NLPSS::internal::sub_callback(cb, 0, 0.95));
-    return nlpss_smooth_point_set<ConcurrencyTag>(points, s, np.callback(NLPSS::internal::sub_callback(cb, 0.95, 1)));
+    const auto s = NLPSS::internal::build_operator<ConcurrencyTag, GT>(points, prm, np, NLPSS::internal::sub_callback(cb, 0, NLPSS::construction_progress_share));
+    return nlpss_smooth_point_set<ConcurrencyTag>(points, s, np.callback(NLPSS::internal::sub_callback(cb, NLPSS::construction_progress_share, 1)));
   } catch (const NLPSS::Operation_cancelled&) {
     return NLPSS::Point_set_processing_result();
   }
@@ -224,8 +229,8 @@ NLPSS::Point_set_processing_result nlpss_enhance_point_set(PointRange& points, c
   using GT = typename NLPSS::internal::Range_access<PointRange, NamedParameters>::Geom_traits;
   const auto cb = NLPSS::internal::get_callback(np);
   try {
-    const auto s = NLPSS::internal::build_operator<ConcurrencyTag, GT>(points, prm, np, NLPSS::internal::sub_callback(cb, 0, 0.95));
-    return nlpss_enhance_point_set<ConcurrencyTag>(points, s, beta, np.callback(NLPSS::internal::sub_callback(cb, 0.95, 1)));
+    const auto s = NLPSS::internal::build_operator<ConcurrencyTag, GT>(points, prm, np, NLPSS::internal::sub_callback(cb, 0, NLPSS::construction_progress_share));
+    return nlpss_enhance_point_set<ConcurrencyTag>(points, s, beta, np.callback(NLPSS::internal::sub_callback(cb, NLPSS::construction_progress_share, 1)));
   } catch (const NLPSS::Operation_cancelled&) {
     return NLPSS::Point_set_processing_result();
   }
@@ -312,8 +317,9 @@ typename PointRange::iterator nlpss_remove_outliers(PointRange& points, const NL
 {
   using GT = typename NLPSS::internal::Range_access<PointRange, NamedParameters>::Geom_traits;
   try {
-    const auto s = NLPSS::internal::build_operator<ConcurrencyTag, GT>(points, prm, np, NLPSS::internal::get_callback(np));
-    return nlpss_remove_outliers<ConcurrencyTag>(points, s, np);
+    const auto cb = NLPSS::internal::get_callback(np);
+    const auto s = NLPSS::internal::build_operator<ConcurrencyTag, GT>(points, prm, np, NLPSS::internal::sub_callback(cb, 0, NLPSS::construction_progress_share));
+    return nlpss_remove_outliers<ConcurrencyTag>(points, s, np.callback(NLPSS::internal::sub_callback(cb, NLPSS::construction_progress_share, 1)));
   } catch (const NLPSS::Operation_cancelled&) {
     return points.end();
   }

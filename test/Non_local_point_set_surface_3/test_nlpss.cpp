@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <nlpss_test_shapes.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <limits>
 #include <random>
@@ -729,6 +730,54 @@ TEST(NLPSS, CancellationLeavesInputUnchanged)
   EXPECT_EQ(p, pts);
   EXPECT_FALSE(CGAL::nlpss_smooth_point_set<CGAL::Parallel_tag>(p, Parameters(), np().callback([](double f) { return f < 0.7; })));
   EXPECT_EQ(p, pts);
+}
+
+TEST(NLPSS, StageCallbacksShareTheBarByPredictedCost)
+{
+  std::vector<double> seen;
+  const CGAL::NLPSS::internal::Callback record = [&](double f) { seen.push_back(f); return true; };
+  const CGAL::NLPSS::internal::Stage_callbacks stage(record, {1, 3, 0, -2, 4});
+  EXPECT_DOUBLE_EQ(stage.begin(0), 0);
+  EXPECT_DOUBLE_EQ(stage.end(0), 0.125);
+  EXPECT_DOUBLE_EQ(stage.end(1), 0.5);
+  EXPECT_DOUBLE_EQ(stage.end(2), 0.5);  // a free stage (and a negative prediction) takes no share
+  EXPECT_DOUBLE_EQ(stage.end(3), 0.5);
+  EXPECT_DOUBLE_EQ(stage.end(4), 1);
+  ASSERT_TRUE(stage[1](0.5));
+  ASSERT_TRUE(stage.done(4));
+  EXPECT_EQ(seen, (std::vector<double>{0.3125, 1.0}));
+  const CGAL::NLPSS::internal::Stage_callbacks none(CGAL::NLPSS::internal::Callback(), {0, 0});
+  EXPECT_TRUE(none.done(1));
+  EXPECT_DOUBLE_EQ(none.end(0), 0.5);  // no cost predicted: equal shares
+}
+
+// Every free function that builds its own operator reports one bar: non-decreasing fractions
+// in [0, 1], 1 once, at the end (the outlier removal used to run its scores over the whole
+// bar again after the construction).
+TEST(NLPSS, ProgressIsOneNonDecreasingBar)
+{
+  const Point_list pts = sample(make_shape("sphere"), 3000, 0.01, 2);
+  auto check = [](const std::vector<double>& f, const char* what) {
+    ASSERT_GT(f.size(), 10u) << what;
+    EXPECT_LT(f.front(), 0.9) << what;  // the scale selection's share: 51 % at 3000 samples, as measured
+    EXPECT_TRUE(std::is_sorted(f.begin(), f.end())) << what;
+    EXPECT_EQ(f.back(), 1.0) << what;
+    EXPECT_EQ(std::count(f.begin(), f.end(), 1.0), 1) << what;
+    EXPECT_GE(f.front(), 0.0) << what;
+  };
+  std::vector<double> f;
+  auto record = [&f](double x) { f.push_back(x); return true; };
+  Point_list p = pts;
+  ASSERT_TRUE(CGAL::nlpss_smooth_point_set<CGAL::Parallel_tag>(p, Parameters(), np().callback(record)));
+  check(f, "smooth");
+  f.clear();
+  p = pts;
+  ASSERT_TRUE(CGAL::nlpss_enhance_point_set<CGAL::Parallel_tag>(p, Parameters(), 2.0, np().callback(record)));
+  check(f, "enhance");
+  f.clear();
+  p = pts;
+  EXPECT_NE(CGAL::nlpss_remove_outliers<CGAL::Parallel_tag>(p, Parameters(), np().callback(record)), p.end());
+  check(f, "remove_outliers");
 }
 
 // Accuracy against ground truth: regression guards on the ratio to the best local APSS.

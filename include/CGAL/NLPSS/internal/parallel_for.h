@@ -34,6 +34,33 @@ inline Callback sub_callback(const Callback& cb, double begin, double end)
   return [cb, begin, end](double f) { return cb(begin + (end - begin) * f); };
 }
 
+// The callbacks of consecutive stages of predicted costs: stage k maps its own progress onto
+// its share of the total cost, so that the fraction grows in proportion to the time and a
+// bar's linear ETA (elapsed (1 - f) / f) is right while the predictions are.
+class Stage_callbacks
+{
+public:
+  Stage_callbacks(const Callback& cb, const std::vector<double>& costs) : m_cb(cb), m_end(costs.size())
+  {
+    double total = 0;
+    for (double c : costs) total += (std::max)(c, 0.0);
+    double sum = 0;
+    for (std::size_t k = 0; k < costs.size(); ++k) {
+      sum += (std::max)(costs[k], 0.0);
+      m_end[k] = total > 0 ? sum / total : double(k + 1) / double(costs.size());
+    }
+  }
+  double begin(std::size_t k) const { return k == 0 ? 0.0 : m_end[k - 1]; }
+  double end(std::size_t k) const { return m_end[k]; }
+  Callback operator[](std::size_t k) const { return sub_callback(m_cb, begin(k), end(k)); }
+  // Stage k is done; false if the callback cancelled.
+  bool done(std::size_t k) const { return !m_cb || m_cb(end(k)); }
+
+private:
+  Callback m_cb;
+  std::vector<double> m_end;
+};
+
 // Runs body(i) for i in [0, n), in the order `order` if given (a permutation of [0, n): an
 // order in which consecutive iterations touch the same memory). Returns false if the callback
 // cancelled; the iterations already done are then done, the rest not.
