@@ -11,9 +11,15 @@ import sys
 
 for path in sys.argv[1:]:
     bars = {}
-    for line in open(path):
-        label, t, f = line.rstrip("\n").split("\t")
-        bars.setdefault(label, []).append((float(t), float(f)))
+    with open(path) as log:
+        for number, line in enumerate(log, 1):
+            try:
+                label, t, f = line.rstrip("\n").split("\t")
+                bars.setdefault(label, []).append((float(t), float(f)))
+            except ValueError:
+                sys.exit("%s:%d: not a progress report (label, seconds, fraction; tab-separated)" % (path, number))
+    if not bars:
+        print("%s: no progress reports" % path)
     for label, reports in bars.items():
         total = reports[-1][0]
         worst = (1.0, 0.0, 0.0, 0.0, 0.0)
