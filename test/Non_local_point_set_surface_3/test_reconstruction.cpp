@@ -28,6 +28,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <thread>
 
 using namespace nlpss_test;
 using CGAL::NLPSS::Length;
@@ -549,6 +550,35 @@ TEST(Reconstruction, Mesh3RefinementErrorIsReportedWithoutCrashOrFiles)
     EXPECT_EQ(num_faces(mesh), 0u);
   }
 }
+
+// Parallel Mesh_3 throws its refinement errors while the failing thread holds the locks of
+// its conflict zone; left locked, a thread of higher priority needing one of those cells spins
+// for ever (the fandisk test above hung one CI run in a few). The error's dump hook, the one
+// code that runs in the failing thread before the throw, must release them.
+#ifdef CGAL_LINKED_WITH_TBB
+TEST(Reconstruction, Mesh3ErrorHookReleasesTheFailingThreadsLocks)
+{
+  using C3T3 = CGAL::NLPSS::internal::Mesh_3_types<CGAL::Epick, CGAL::Parallel_if_available_tag>::C3T3;
+  using Lock_grid = C3T3::Triangulation::Lock_data_structure;
+  Lock_grid locks(CGAL::Bbox_3(0, 0, 0, 1, 1, 1), 8);
+  C3T3 c3t3;
+  c3t3.triangulation().set_lock_data_structure(&locks);
+  const CGAL::Epick::Point_3 p(0.3, 0.6, 0.2), q(0.9, 0.1, 0.8);
+  bool locked_then = false;
+  std::thread failing([&] {
+    ASSERT_TRUE(locks.try_lock(p));
+    ASSERT_TRUE(locks.try_lock(q));
+    locked_then = locks.is_locked(p) && locks.is_locked(q);
+    CGAL::dump_c3t3(c3t3, "dump-bug");  // what Mesh_3 calls just before throwing its error
+  });
+  failing.join();
+  EXPECT_TRUE(locked_then);
+  EXPECT_FALSE(locks.is_locked(p));
+  EXPECT_FALSE(locks.is_locked(q));
+  EXPECT_FALSE(std::ifstream("dump-bug.mesh").good());
+  c3t3.triangulation().set_lock_data_structure(nullptr);
+}
+#endif
 
 TEST(Reconstruction, Mesh3ParallelRepeatedlyValid)
 {

@@ -237,15 +237,32 @@ void mesh_3_output(const C3T3& c3t3, TriangleMesh& mesh)
 // dump itself crashes (a segmentation fault in output_to_medit, measured on 50 000 noisy
 // samples of the fandisk). No file is written: the error reaches the reconstruction, which
 // reports it.
+// The dump is also the one hook that runs in the failing thread just before the error is
+// thrown, and in parallel Mesh_3 that thread still holds the locks of the conflict zone it was
+// refining. The exception leaves them locked; a thread of higher lock priority that needs one
+// of those cells spins on it for ever (Spatial_lock_grid_3's priority-blocking lock checks no
+// stop flag), TBB's wait for the running tasks never returns, and the reconstruction hangs
+// instead of reporting the error (a CI run of the fandisk test in test_reconstruction.cpp timed out at 600 s, its
+// 180 s cancellation unheard). Releasing the failing thread's locks here lets the other tasks
+// finish and the error reach the caller.
+namespace NLPSS {
+namespace internal {
+template <class C3t3>
+void release_this_threads_mesh_3_locks(const C3t3& c3t3)
+{
+  c3t3.triangulation().unlock_all_elements();
+}
+} // namespace internal
+} // namespace NLPSS
 template <>
 struct Dump_c3t3<NLPSS::internal::Mesh_3_types<Epick, Parallel_if_available_tag>::C3T3, true>
 {
-  template <class C3t3> void dump_c3t3(const C3t3&, const std::string&) const {}
+  template <class C3t3> void dump_c3t3(const C3t3& c3t3, const std::string&) const { NLPSS::internal::release_this_threads_mesh_3_locks(c3t3); }
 };
 template <>
 struct Dump_c3t3<NLPSS::internal::Mesh_3_types<Epick, Parallel_if_available_tag>::C3T3, false>
 {
-  template <class C3t3> void dump_c3t3(const C3t3&, const std::string&) const {}
+  template <class C3t3> void dump_c3t3(const C3t3& c3t3, const std::string&) const { NLPSS::internal::release_this_threads_mesh_3_locks(c3t3); }
 };
 } // namespace CGAL
 
