@@ -46,7 +46,7 @@ if [ "$RELEASE" = 1 ]; then
 fi
 
 # Only the core tests (small inputs) are built and run, without the accuracy study of the local
-# models, the sweep that checks their automatic scale and the merged range scans (minutes under
+# models, the sweeps that check their automatic scale and the merged range scans (minutes under
 # the sanitizers, and already run in Release).
 if [ "$SANITIZE" = 1 ]; then
   SECONDS=0
@@ -57,7 +57,7 @@ if [ "$SANITIZE" = 1 ]; then
         -DNLPSS_BUILD_EXAMPLES=OFF -DNLPSS_SANITIZE=ON -DCMAKE_CXX_FLAGS="$SAN -O1" \
         -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined"
   cmake --build "$BUILD-sanitize" -j "$JOBS" --target test_local_models test_reliability test_point_set_3
-  (cd "$BUILD-sanitize" && ctest --output-on-failure -j "$JOBS" -L core -E '^(AllModels\.DenoiseNoisySphereAndTorus|AllModels\.LocalScaleIsCrossValidated|BadInput\.MergedRangeScansMoveAtMostT0)$' --no-tests=error)
+  (cd "$BUILD-sanitize" && ctest --output-on-failure -j "$JOBS" -L core -E '^(AllModels\.DenoiseNoisySphereAndTorus|AllModels\.LocalScaleIsCrossValidated|AllModels\.LocalScaleSecondPassHoldsOnThinParts|BadInput\.MergedRangeScansMoveAtMostT0)$' --no-tests=error)
   echo "scripts/test.sh: sanitizer build and core tests passed in ${SECONDS} s"
 fi
 

@@ -94,7 +94,8 @@ void keep_only(Point_set& ps, const std::vector<char>& removed)
 // The cross-validation scores of a scale selection, one line per candidate.
 void print_scores(const CGAL::NLPSS::Scale_selection& sel, double s)
 {
-  std::cout << "  cross-validation on " << sel.queries << " samples, RMS residual to the surface fitted without them:\n";
+  std::cout << "  cross-validation on " << sel.queries << " samples, footprints on the surface at " << fmt(sel.pilot_scale / s)
+            << " s, RMS residual to the surface fitted without them:\n";
   for (const auto& c : sel.scores)
     std::cout << "    t = " << std::setw(6) << fmt(c.scale / s) << " s: " << fmt(c.cv_rms) << " (" << fmt(c.cv_rms / s)
               << " s)" << (c.scale == sel.scale ? "  <- chosen" : "") << "\n";

@@ -658,6 +658,7 @@ private:
         qn[a] = c.normal;
       });
       fallback_selection = NLPSS::internal::select_scale<ConcurrencyTag>(fine, candidates, queries, qb, qn, normals);
+      fallback_selection.pilot_scale = coarse.scale();
       const double tf = fallback_selection.scale;
       fallback = fine.at_scale(NLPSS::Length::absolute(tf));
       // Over cell representatives in the proportion of S_t0's cells to t0, where a cell is at

@@ -169,6 +169,33 @@ TEST(AllModels, LocalScaleIsCrossValidated)
   check("RIMLS", CGAL::RIMLS_surface_3<K>(samples, Length::spacings(1)));
 }
 
+// Thin parts (CGAL's elephant, 20 000 samples at sigma 1 %): footprints on the model at
+// 22 s blur the trunk and the legs, and one pass chose 3.7 s (1.7x the RMS of the best
+// scale, 7 s); the second pass, over footprints at twice the first choice (within 11-22 s),
+// chooses within 3 % of the best.
+TEST(AllModels, LocalScaleSecondPassHoldsOnThinParts)
+{
+  Mesh mesh;
+  if (!load_mesh(std::string(NLPSS_SHARED_DATA) + "/cgal/meshes/elephant.off", mesh)) GTEST_SKIP() << "no elephant.off";
+  const Ground_truth gt(mesh);
+  const Point_list pts = sample(mesh, 20000, 0.01 * bbox_diagonal(mesh), 1);
+  const Samples samples = make_samples(pts);
+  const double sp = samples->average_spacing();
+  const CGAL::APSS_surface_3<K> apss(samples, Length::spacings(1));
+  double best = 1e300, best_t = 0;
+  for (double t : {5, 6, 7, 8, 10}) {
+    const double e = rms_after_projection(apss.at_scale(Length::spacings(t)), pts, gt);
+    if (e < best) { best = e; best_t = t; }
+  }
+  const CGAL::NLPSS::Scale_selection sel = CGAL::NLPSS::select_local_scale<CGAL::Parallel_tag>(apss);
+  const double e = rms_after_projection(apss.at_scale(Length::absolute(sel.scale)), pts, gt);
+  std::printf("elephant 1 %%: automatic t %.3g s (footprints at %.3g s) RMS %.5g, best of the sweep t %g s RMS %.5g (%.3fx)\n",
+              sel.scale / sp, sel.pilot_scale / sp, e, best_t, best, e / best);
+  EXPECT_GE(sel.pilot_scale, 11 * sp * (1 - 1e-12));
+  EXPECT_LE(sel.pilot_scale, 22 * sp * (1 + 1e-12));
+  EXPECT_LT(e, 1.03 * best);
+}
+
 // The selection on a smooth shape, and its checks of the candidates (cheap: also run under
 // the sanitizers, which skip the sweep above).
 TEST(AllModels, LocalScaleSelectionPrefersLargeScalesOnASphereAndChecksCandidates)

@@ -57,6 +57,7 @@ struct Scale_selection
   double prediction_rms = 0;        ///< the score at the chosen scale
   std::size_t queries = 0;          ///< number of query samples scored
   bool automatic = true;            ///< false: the scale was given, only scored
+  double pilot_scale = 0;           ///< the scale of the surface the footprints are on (absolute; for the NLPSS's fallback, t0)
 };
 
 /// The largest default candidate of `select_local_scale()`, in average spacings.
@@ -222,11 +223,28 @@ inline std::vector<double> candidate_scales(double spacing, double largest)
 
 } // namespace internal
 
+/// The footprints' scale of `select_local_scale()`'s second pass, as a multiple of the first
+/// pass's choice.
+constexpr double local_scale_pilot_factor = 2;
+/// The smallest footprints' scale of `select_local_scale()`'s second pass, in average spacings.
+constexpr double local_scale_pilot_min = 11;
+/// The largest footprints' scale of `select_local_scale()`'s second pass, in average spacings.
+constexpr double local_scale_pilot_max = 22;
+
 /*!
 \ingroup PkgNLPSSRef
 \brief The scale of a local model chosen from the data alone: the cross-validated scale of
 `Scale_selection`, scored at `queries` samples whose footprints are their projections onto
-the model at the NLPSS's default coarse scale (`Parameters::t0`, 22 average spacings).
+the model at a pilot scale.
+
+The pilot must be smooth, or its noisy normals bias the choice toward small scales (measured:
+the ridged torus at a noise of 0.25 % of the diagonal chose 3.6 s over footprints at 8 s,
+4.1 s at 22 s, its best 4 s), but not so smooth that it blurs thin parts (the elephant at 1 %:
+5.1 s at 22 s against its best 8 s, with residuals 1.8 times the noise at every scale). Two
+passes: the first with footprints at the NLPSS's default coarse scale (`Parameters::t0`,
+22 average spacings), the second at `local_scale_pilot_factor` times the first's choice,
+within [`local_scale_pilot_min`, `local_scale_pilot_max`] spacings (skipped when that is within
+10 % of the first pilot). The result is the second pass's selection, with its pilot scale.
 
 Use it as `model.at_scale(NLPSS::Length::absolute(select_local_scale(model).scale))`; the
 scale `model` was built with is not used. `candidates` are absolute and increasing; by default
@@ -245,15 +263,26 @@ Scale_selection select_local_scale(const LocalModel& model, std::vector<double> 
   const std::vector<std::size_t> q = internal::spread_samples(S, queries);
   internal::Independent_normals normals;
   normals.build<ConcurrencyTag>(S, 18);
-  const LocalModel pilot = model.at_scale(Parameters().t0);
+  const double s = S.average_spacing();
   std::vector<Vector3> base(q.size()), base_n(q.size());
-  internal::parallel_for<ConcurrencyTag>(q.size(), [&](std::size_t a) {
-    const PSS_projection c = pilot.project(S.point(q[a]));
-    const bool ok = c.point.allFinite() && c.normal.allFinite();
-    base[a] = ok ? c.point : S.point(q[a]);
-    base_n[a] = ok ? c.normal : S.normal(q[a]);
-  });
-  return internal::select_scale<ConcurrencyTag>(model, candidates, q, base, base_n, normals);
+  auto select_over_pilot = [&](double pilot_scale) {
+    const LocalModel pilot = model.at_scale(Length::absolute(pilot_scale));
+    internal::parallel_for<ConcurrencyTag>(q.size(), [&](std::size_t a) {
+      const PSS_projection c = pilot.project(S.point(q[a]));
+      const bool ok = c.point.allFinite() && c.normal.allFinite();
+      base[a] = ok ? c.point : S.point(q[a]);
+      base_n[a] = ok ? c.normal : S.normal(q[a]);
+    });
+    Scale_selection sel = internal::select_scale<ConcurrencyTag>(model, candidates, q, base, base_n, normals);
+    sel.pilot_scale = pilot_scale;
+    return sel;
+  };
+  const Scale_selection first = select_over_pilot(Parameters().t0.resolve(s));
+  if (!first.automatic) return first;
+  const double pilot = (std::max)(local_scale_pilot_min * s,
+                                  (std::min)(local_scale_pilot_factor * first.scale, local_scale_pilot_max * s));
+  if (std::abs(std::log(pilot / first.pilot_scale)) < std::log(1.1)) return first;
+  return select_over_pilot(pilot);
 }
 } // namespace NLPSS
 } // namespace CGAL
