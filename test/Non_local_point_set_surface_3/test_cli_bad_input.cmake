@@ -108,16 +108,11 @@ check(zero_normals.ply 1 "sample 0 has a zero, NaN or infinite normal")
 # (then re-oriented with mst_orient_normals and said so).
 check(flipped_normals.ply 1 "normals are not consistently oriented: [0-9.]+% of the pairs of close neighbours.*give --reorient")
 check(flipped_normals.ply 0 "nlpss: re-oriented the normals of 'flipped_normals.ply' \\(mst_orient_normals, 18 neighbours\\)" VERBOSE ARGS --reorient)
-# Found by the fuzzer: CGAL 5.5's PLY reader dereferences an empty list on a property line
-# before any element line (a segmentation fault). Pending until the driver checks the header
-# with CGAL::NLPSS::IO::check_PLY_header (include/CGAL/NLPSS/IO/PLY_header.h): reported, not
-# counted as a failure; it becomes an ordinary check once the driver exits 1.
-set(saved ${FAILURES})
-check(property_before_element.ply 1 "property_before_element.ply': malformed")
-if(FAILURES GREATER saved)
-  message(STATUS "PENDING property_before_element.ply: the driver does not check PLY headers yet (CGAL reader bug)")
-  set(FAILURES ${saved})
-endif()
+# Found by the fuzzer: headers that CGAL 5.5's PLY reader crashes on (a property line before
+# any element line: an empty list dereferenced) or exhausts memory on (an element of 5.5e12
+# items and no properties); the driver checks the header first (check_PLY_header).
+check(property_before_element.ply 1 "property_before_element.ply': malformed ply file \\(a 'property' line before any 'element'")
+check(element_without_properties.ply 1 "element_without_properties.ply': malformed ply file \\(an element with 5555555555555 items and no 'property' line")
 foreach(f empty.ply nan.ply same_point.xyz random_bytes.ply zero_normals.ply flipped_normals.ply)
   check(${f} 1 "nlpss: error: '${f}'" COMMAND info)
 endforeach()

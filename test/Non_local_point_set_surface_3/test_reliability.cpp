@@ -91,7 +91,8 @@ const std::vector<Case>& catalogue()
       {"truncated_binary.ply", Expect::read_fails, ""},
       {"lying_header.ply", Expect::read_fails, ""},
       {"random_bytes.ply", Expect::read_fails, ""},
-      {"property_before_element.ply", Expect::read_fails, ""},  // found by the fuzzer
+      {"property_before_element.ply", Expect::read_fails, ""},     // found by the fuzzer
+      {"element_without_properties.ply", Expect::read_fails, ""},  // found by the fuzzer
       {"random_bytes.xyz", Expect::read_fails, ""},
       {"random_bytes.off", Expect::read_fails, ""},
       {"zero_normals.ply", Expect::invalid_point_set, "sample 0 has a zero, NaN or infinite normal"},
@@ -260,8 +261,9 @@ TEST(BadInput, MergedRangeScansMoveAtMostT0)
   EXPECT_LT(res.held_back(), pts.size() / 100);
 }
 
-// CGAL 5.5's PLY reader crashes on a property before any element (found by the fuzzer):
-// check_PLY_header rejects it, accepts every PLY of the catalogue that CGAL reads.
+// CGAL 5.5's PLY reader crashes on a property before any element and exhausts memory on an
+// element of many items without properties (both found by the fuzzer): check_PLY_header rejects
+// them, accepts every PLY of the catalogue that CGAL reads.
 TEST(BadInput, PlyHeaderCheckRejectsWhatCrashesCgalsReader)
 {
   auto check = [](const std::string& file, std::string* why) {
@@ -271,6 +273,8 @@ TEST(BadInput, PlyHeaderCheckRejectsWhatCrashesCgalsReader)
   std::string why;
   EXPECT_FALSE(check("property_before_element.ply", &why));
   EXPECT_NE(why.find("'property' line before any 'element'"), std::string::npos) << why;
+  EXPECT_FALSE(check("element_without_properties.ply", &why));
+  EXPECT_NE(why.find("an element with 5555555555555 items and no 'property' line"), std::string::npos) << why;
   EXPECT_FALSE(check("random_bytes.ply", &why));
   EXPECT_FALSE(check("empty.ply", &why));
   for (const char* f : {"coplanar.ply", "nan.ply", "inf.ply", "header_only.ply", "lying_header.ply", "truncated_binary.ply",

@@ -19,10 +19,14 @@ namespace IO {
 CGAL 5.5's PLY reader (`CGAL/IO/PLY/PLY_reader.h`) dereferences the last element of an empty
 list when a `property` line comes before any `element` line: undefined behaviour, a
 segmentation fault in practice (found by this package's fuzzer; the input is
-`test/Non_local_point_set_surface_3/data/bad_input/property_before_element.ply`). This
-function rejects that and other malformed headers (no `ply` signature, no valid `format`
-line, an `element` line without a type and a count, a `property` line without a type and a
-name, no `end_header`), so that such files get a clean error.
+`test/Non_local_point_set_surface_3/data/bad_input/property_before_element.ply`). It also
+outputs one default point per item of an element that has no properties, since reading an
+item then reads nothing and never fails: a header that claims 5 555 555 555 555 vertices
+without properties exhausts memory, whatever the file's size (found by the fuzzer too,
+`element_without_properties.ply`). This function rejects both and other malformed headers (no
+`ply` signature, no valid `format` line, an `element` line without a type and a count, an
+element with items but no `property` line, a `property` line without a type and a name, no
+`end_header`), so that such files get a clean error.
 
 Reads the header from the current position and puts the stream back where it was.
 \returns true if the header is well formed; otherwise false and the reason in `why` (if given).
@@ -39,7 +43,13 @@ inline bool check_PLY_header(std::istream& is, std::string* why = nullptr)
   std::string reason;
   {
     std::string line;
-    std::size_t n = 0, elements = 0;
+    std::size_t n = 0, elements = 0, properties = 0;  // properties of the current element
+    long long items = 0;                              // items of the current element
+    auto element_ends = [&](std::size_t line) {
+      if (elements > 0 && items > 0 && properties == 0)
+        return fail("an element with " + std::to_string(items) + " items and no 'property' line", line);
+      return true;
+    };
     bool ended = false;
     while (ok && std::getline(is, line)) {
       ++n;
@@ -57,14 +67,19 @@ inline bool check_PLY_header(std::istream& is, std::string* why = nullptr)
       } else if (keyword == "element") {
         std::string type;
         long long count = -1;
-        if (!(iss >> type >> count) || count < 0) ok = fail("an 'element' line needs a type and a count >= 0", n);
+        if (!element_ends(n)) ok = false;
+        else if (!(iss >> type >> count) || count < 0) ok = fail("an 'element' line needs a type and a count >= 0", n);
         ++elements;
+        items = count;
+        properties = 0;
       } else if (keyword == "property") {
         std::string type, name;
         if (elements == 0) ok = fail("a 'property' line before any 'element' line", n);
         else if (!(iss >> type >> name)) ok = fail("a 'property' line needs a type and a name", n);
         else if (type == "list" && !(iss >> name)) ok = fail("a 'property list' line needs two types and a name", n);
+        ++properties;
       } else if (keyword == "end_header") {
+        ok = element_ends(n);
         ended = true;
         break;
       }

@@ -69,6 +69,10 @@ write("lying_header_short.ply", ply_binary(sphere(200), count=40))
 # by the fuzzer; its raw input is fuzz/ply_property_before_element).
 write("property_before_element.ply", "ply\nformat ascii 1.0\nproperty float x\nelement vertex 3\nproperty float y\n"
       "property float z\nend_header\n0 0 0\n1 1 1\n2 4 2\n")
+# An element with items but no properties: CGAL 5.5's PLY reader outputs one default point per
+# item without reading a byte, so a header claiming 5.5e12 vertices exhausts memory (found by the
+# fuzzer; its raw input is fuzz/ply_element_without_properties).
+write("element_without_properties.ply", "ply\nformat ascii 1.0\nelement vertex 5555555555555\nend_header\n0 0 0\n")
 # Found by the fuzzer (raw input fuzz/xyz_near_line_far_outlier without its first byte): 89
 # samples on a line, one beside it, one 9000 away; its projection onto the fit extrapolates.
 rnd = bytes(rng.getrandbits(8) for _ in range(1024))
