@@ -129,12 +129,20 @@ Point_set_processing_result displaced_samples(const Surface& s, const Beta& beta
   return res;
 }
 
-template <class ConcurrencyTag, class GT, class PointRange, class NP>
-Non_local_point_set_surface_3<GT, APSS_surface_3<GT>, ConcurrencyTag>
-build_operator(const PointRange& points, const Parameters& prm, const NP& np, const Callback& cb)
+// The free functions that build their own operator: the APSS-based NLPSS over `points`,
+// built over the first `construction_progress_share` of the callback's range, then
+// run(operator, np with the rest of the range); cancelled() if the callback cancelled.
+template <class ConcurrencyTag, class GT, class PointRange, class NP, class Run, class Cancelled>
+auto build_then_run(const PointRange& points, const Parameters& prm, const NP& np, Run&& run, Cancelled&& cancelled)
 {
-  return Non_local_point_set_surface_3<GT, APSS_surface_3<GT>, ConcurrencyTag>(
-      std::make_shared<const PSS_sample_set_3>(points, np), prm, cb);
+  const Callback cb = get_callback(np);
+  try {
+    const Non_local_point_set_surface_3<GT, APSS_surface_3<GT>, ConcurrencyTag> s(
+        std::make_shared<const PSS_sample_set_3>(points, np), prm, sub_callback(cb, 0, construction_progress_share));
+    return run(s, np.callback(sub_callback(cb, construction_progress_share, 1)));
+  } catch (const Operation_cancelled&) {
+    return cancelled();
+  }
 }
 
 } // namespace internal
@@ -179,13 +187,9 @@ NLPSS::Point_set_processing_result nlpss_smooth_point_set(PointRange& points, co
                                                           const NamedParameters& np = parameters::default_values())
 {
   using GT = typename NLPSS::internal::Range_access<PointRange, NamedParameters>::Geom_traits;
-  const auto cb = NLPSS::internal::get_callback(np);
-  try {
-    const auto s = NLPSS::internal::build_operator<ConcurrencyTag, GT>(points, prm, np, NLPSS::internal::sub_callback(cb, 0, NLPSS::construction_progress_share));
-    return nlpss_smooth_point_set<ConcurrencyTag>(points, s, np.callback(NLPSS::internal::sub_callback(cb, NLPSS::construction_progress_share, 1)));
-  } catch (const NLPSS::Operation_cancelled&) {
-    return NLPSS::Point_set_processing_result();
-  }
+  return NLPSS::internal::build_then_run<ConcurrencyTag, GT>(
+      points, prm, np, [&](const auto& s, const auto& rest) { return nlpss_smooth_point_set<ConcurrencyTag>(points, s, rest); },
+      [] { return NLPSS::Point_set_processing_result(); });
 }
 
 /*!
@@ -227,13 +231,10 @@ NLPSS::Point_set_processing_result nlpss_enhance_point_set(PointRange& points, c
                                                            const NamedParameters& np = parameters::default_values())
 {
   using GT = typename NLPSS::internal::Range_access<PointRange, NamedParameters>::Geom_traits;
-  const auto cb = NLPSS::internal::get_callback(np);
-  try {
-    const auto s = NLPSS::internal::build_operator<ConcurrencyTag, GT>(points, prm, np, NLPSS::internal::sub_callback(cb, 0, NLPSS::construction_progress_share));
-    return nlpss_enhance_point_set<ConcurrencyTag>(points, s, beta, np.callback(NLPSS::internal::sub_callback(cb, NLPSS::construction_progress_share, 1)));
-  } catch (const NLPSS::Operation_cancelled&) {
-    return NLPSS::Point_set_processing_result();
-  }
+  return NLPSS::internal::build_then_run<ConcurrencyTag, GT>(
+      points, prm, np,
+      [&](const auto& s, const auto& rest) { return nlpss_enhance_point_set<ConcurrencyTag>(points, s, beta, rest); },
+      [] { return NLPSS::Point_set_processing_result(); });
 }
 
 /*!
@@ -316,13 +317,9 @@ typename PointRange::iterator nlpss_remove_outliers(PointRange& points, const NL
                                                     const NamedParameters& np = parameters::default_values())
 {
   using GT = typename NLPSS::internal::Range_access<PointRange, NamedParameters>::Geom_traits;
-  try {
-    const auto cb = NLPSS::internal::get_callback(np);
-    const auto s = NLPSS::internal::build_operator<ConcurrencyTag, GT>(points, prm, np, NLPSS::internal::sub_callback(cb, 0, NLPSS::construction_progress_share));
-    return nlpss_remove_outliers<ConcurrencyTag>(points, s, np.callback(NLPSS::internal::sub_callback(cb, NLPSS::construction_progress_share, 1)));
-  } catch (const NLPSS::Operation_cancelled&) {
-    return points.end();
-  }
+  return NLPSS::internal::build_then_run<ConcurrencyTag, GT>(
+      points, prm, np, [&](const auto& s, const auto& rest) { return nlpss_remove_outliers<ConcurrencyTag>(points, s, rest); },
+      [&] { return points.end(); });
 }
 
 } // namespace CGAL

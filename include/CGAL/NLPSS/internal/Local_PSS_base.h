@@ -186,6 +186,19 @@ struct Cell_downdate
   double mass = 0;
 };
 
+// The per-thread state of the fits (views, cell downdates) is a small array of slots, each for
+// one sample set (`set`, null when free). The slot to write for `set`: its own, else a free
+// one, else the last.
+template <class Slot, std::size_t K>
+Slot& slot_for(std::array<Slot, K>& slots, const PSS_sample_set_3* set)
+{
+  for (Slot& v : slots)
+    if (v.set == set) return v;
+  for (Slot& v : slots)
+    if (v.set == nullptr) return v;
+  return slots.back();
+}
+
 // The calling thread's cell downdates: one per set of cell representatives (S_t0's and
 // S_t1's can both be over cells), each applied to the fits over its set only.
 inline std::array<Cell_downdate, 2>& current_cell_downdates()
@@ -212,31 +225,28 @@ inline Cell_downdate cell_without(const PSS_sample_set_3& cells, std::uint32_t c
   return d;
 }
 
-// Sets the calling thread's cell downdate of one set for a scope (in the slot of that set,
-// else in a free one, else in the second).
+// Sets the calling thread's cell downdate of one set for a scope (see slot_for).
 struct Cell_downdate_context
 {
   std::array<Cell_downdate, 2> previous;
   explicit Cell_downdate_context(const Cell_downdate& d) : previous(current_cell_downdates())
   {
-    std::array<Cell_downdate, 2>& a = current_cell_downdates();
-    (a[0].set == d.set || a[0].set == nullptr ? a[0] : a[1]) = d;
+    slot_for(current_cell_downdates(), d.set) = d;
   }
   ~Cell_downdate_context() { current_cell_downdates() = previous; }
   Cell_downdate_context(const Cell_downdate_context&) = delete;
   Cell_downdate_context& operator=(const Cell_downdate_context&) = delete;
 };
 
-// Sets the calling thread's view of one sample set for a scope (in the slot of that set, else
-// in a free one, else in the last). One view per set: while a sample is left out of the input
-// set, the coarse fits over cell representatives keep their candidate pool (with a single
-// view they lost it, and the coarse fit at every patch's base point searched the kd-tree: at
-// 413k samples the patches' kd-tree searches 4.3 -> 1.7 % of the profile; the construction's
-// time did not change measurably).
+// Sets the calling thread's view of one sample set for a scope (see slot_for). One view per
+// set: while a sample is left out of the input set, the coarse fits over cell representatives
+// keep their candidate pool (with a single view they lost it, and the coarse fit at every
+// patch's base point searched the kd-tree: at 413k samples the patches' kd-tree searches
+// 4.3 -> 1.7 % of the profile; the construction's time did not change measurably).
 struct Fit_context
 {
   std::array<Fit_view, 3> previous;
-  explicit Fit_context(const Fit_view& v) : previous(current_fit_views()) { slot(v.set) = v; }
+  explicit Fit_context(const Fit_view& v) : previous(current_fit_views()) { slot_for(current_fit_views(), v.set) = v; }
   // Leave-one-out of sample i of `set` (none for std::size_t(-1)), the samples' normals, the
   // current candidate pool kept.
   Fit_context(const PSS_sample_set_3& set, std::size_t i) : previous(current_fit_views())
@@ -245,7 +255,7 @@ struct Fit_context
     v.set = &set;
     v.left_out = std::uint32_t(i);
     v.pool = fit_view_of(set).pool;
-    slot(&set) = v;
+    slot_for(current_fit_views(), &set) = v;
   }
   // The current view of `set` (left-out sample, normals) with the candidate pool `pool`.
   Fit_context(const PSS_sample_set_3& set, const Neighbor_pool& pool) : previous(current_fit_views())
@@ -253,22 +263,11 @@ struct Fit_context
     Fit_view v = fit_view_of(set);
     v.set = &set;
     v.pool = &pool;
-    slot(&set) = v;
+    slot_for(current_fit_views(), &set) = v;
   }
   ~Fit_context() { current_fit_views() = previous; }
   Fit_context(const Fit_context&) = delete;
   Fit_context& operator=(const Fit_context&) = delete;
-
-private:
-  static Fit_view& slot(const PSS_sample_set_3* set)
-  {
-    std::array<Fit_view, 3>& a = current_fit_views();
-    for (Fit_view& v : a)
-      if (v.set == set) return v;
-    for (Fit_view& v : a)
-      if (v.set == nullptr) return v;
-    return a.back();
-  }
 };
 
 /*
