@@ -32,7 +32,16 @@ namespace CGAL {
 namespace NLPSS {
 using Vector3 = Eigen::Vector3d;
 /// One neighbour found by a search: sample index and squared distance.
-using Neighbor = std::pair<std::uint32_t, double>;
+struct Neighbor
+{
+  std::uint32_t first;  ///< the sample's index
+  double second;        ///< its squared distance
+  /// Uninitialised: the searches' result vectors grow without writing what they then
+  /// overwrite (value-initialising pairs was 2.6 % of a construction's profile).
+  Neighbor() {}
+  /// The sample `index` at the squared distance `squared_distance`.
+  Neighbor(std::uint32_t index, double squared_distance) : first(index), second(squared_distance) {}
+};
 
 namespace internal {
 // The blend over the k nearest samples `nb` of a query (sorted by distance, as `k_nearest()`

@@ -100,7 +100,9 @@ struct Neighbor_pool
   Vector3 center = Vector3::Zero();
   double radius = 0;
   std::vector<std::uint32_t> index;
-  std::vector<double> x, y, z;  // their positions, contiguous: the scans vectorise
+  std::vector<double> x, y, z;     // their positions, contiguous: the scans vectorise
+  std::vector<double> nx, ny, nz;  // their normals and masses: a fit over the pool reads the
+  std::vector<double> mass;        // pool, not the whole set at random (cache misses at 413k)
   // The samples of `set` within `r` of `c`; `found` gets them with their squared distances.
   void fill(const PSS_sample_set_3& set, const Vector3& c, double r, std::vector<Neighbor>& found)
   {
@@ -108,15 +110,20 @@ struct Neighbor_pool
     radius = r;
     set.radius_search(c, r, found);
     const std::size_t n = found.size();
-    index.resize(n); x.resize(n); y.resize(n); z.resize(n);
+    index.resize(n); x.resize(n); y.resize(n); z.resize(n); nx.resize(n); ny.resize(n); nz.resize(n); mass.resize(n);
     for (std::size_t a = 0; a < n; ++a) {
-      index[a] = found[a].first;
-      const Vector3& p = set.point(found[a].first);
+      const std::uint32_t j = found[a].first;
+      index[a] = j;
+      const Vector3& p = set.point(j);
       x[a] = p.x(); y[a] = p.y(); z[a] = p.z();
+      const Vector3& v = set.normal(j);
+      nx[a] = v.x(); ny[a] = v.y(); nz[a] = v.z();
+      mass[a] = set.mass(j);
     }
   }
-  // The pool's samples strictly closer than r to c, in the pool's order.
-  void within(const Vector3& c, double r, std::vector<Neighbor>& out) const
+  // The pool's samples strictly closer than r to c, in the pool's order, by their sample
+  // indices (local: by their positions in the pool).
+  void within(const Vector3& c, double r, std::vector<Neighbor>& out, bool local = false) const
   {
     const std::size_t n = index.size();
     thread_local std::vector<double> d2;
@@ -129,11 +136,13 @@ struct Neighbor_pool
     out.resize(n);
     std::size_t k = 0;
     for (std::size_t a = 0; a < n; ++a) {  // branch-free compaction
-      out[k] = Neighbor(index[a], d2[a]);
+      out[k] = Neighbor(local ? std::uint32_t(a) : index[a], d2[a]);
       k += d2[a] < r2;
     }
     out.resize(k);
   }
+  // Whether a search of radius r around c lies inside the pool's ball.
+  bool holds(const Vector3& c, double r) const { return r <= radius - (c - center).norm(); }
 };
 
 struct Fit_view
@@ -168,7 +177,7 @@ inline const Fit_view& fit_view_of(const PSS_sample_set_3& set)
 inline void samples_within(const PSS_sample_set_3& set, const Vector3& c, double r, std::vector<Neighbor>& out)
 {
   const Fit_view& view = fit_view_of(set);
-  if (!(view.pool && r <= view.pool->radius - (c - view.pool->center).norm())) {
+  if (!(view.pool && view.pool->holds(c, r))) {
     set.radius_search(c, r, out);
     return;
   }
@@ -335,7 +344,14 @@ public:
     const Fit_view& view = fit_view_of(S);
     double r = m_t;
     nb.flags = 0;
-    auto search = [&](double radius) { samples_within(S, q, radius, found); };
+    // From the thread's candidate pool where its ball holds the search (`found` then holds
+    // positions in the pool), else from the kd-tree.
+    const Neighbor_pool* pool = nullptr;
+    auto search = [&](double radius) {
+      pool = view.pool && view.pool->holds(q, radius) ? view.pool : nullptr;
+      if (pool) pool->within(q, radius, found, true);
+      else S.radius_search(q, radius, found);
+    };
     search(r);
     // The support grows only if fewer than k samples lie within t / 1.5: counting them is
     // enough (the coarse fits have hundreds of neighbours, selecting the k-th costs more).
@@ -351,6 +367,7 @@ public:
         dk2 = dist[m_k - 1];
       } else {
         S.k_nearest(q, m_k, found);
+        pool = nullptr;
         // None where the squared distances overflow: an infinite, empty support.
         dk2 = found.empty() ? std::numeric_limits<double>::infinity() : found.back().second;
       }
@@ -361,9 +378,6 @@ public:
         search(r);
       }
     }
-    const std::uint32_t skip = view.left_out;
-    if (skip != std::uint32_t(-1))
-      found.erase(std::remove_if(found.begin(), found.end(), [skip](const Neighbor& a) { return a.first == skip; }), found.end());
     nb.radius = r;
     const double inv_r = 1 / r;
     const std::vector<Vector3>& normals = view.normals ? *view.normals : S.normals();
@@ -375,25 +389,41 @@ public:
     const std::array<Cell_downdate, 2>& downdates = current_cell_downdates();
     const Cell_downdate& down = downdates[0].set == &S ? downdates[0] : downdates[1];
     const std::uint32_t replaced = down.set == &S ? down.index : std::uint32_t(-1);
+    const std::uint32_t skip = view.left_out;
     std::size_t k = 0;
-    for (std::size_t i = 0; i < found.size(); ++i) {
-      const std::uint32_t j = found[i].first;
-      nb.index[k] = j;
-      if (j == replaced) {
-        // The cell without the left-out sample: dropped if empty or out of the support.
-        nb.y[k] = (down.point - q) * inv_r;
+    // One pass for both sources: the sample j of found[i] (by its position in the pool, or
+    // itself), without the left-out sample, with the cell downdate.
+    auto copy = [&](auto from_pool) {
+      constexpr bool P = decltype(from_pool)::value;
+      for (std::size_t i = 0; i < found.size(); ++i) {
+        const std::uint32_t a = found[i].first;
+        const std::uint32_t j = P ? pool->index[a] : a;
+        if (j == skip) continue;
+        nb.index[k] = j;
+        if (j == replaced) {
+          // The cell without the left-out sample: dropped if empty or out of the support.
+          nb.y[k] = (down.point - q) * inv_r;
+          nb.d2[k] = nb.y[k].squaredNorm();
+          nb.n[k] = down.normal;
+          nb.m[k] = down.mass;
+          k += down.mass > 0 && nb.d2[k] < 1;
+          continue;
+        }
+        if (P) {
+          nb.y[k] = (Vector3(pool->x[a], pool->y[a], pool->z[a]) - q) * inv_r;
+          nb.n[k] = view.normals ? normals[j] : Vector3(pool->nx[a], pool->ny[a], pool->nz[a]);
+          nb.m[k] = pool->mass[a];
+        } else {
+          nb.y[k] = (S.point(j) - q) * inv_r;
+          nb.n[k] = normals[j];
+          nb.m[k] = S.mass(j);
+        }
         nb.d2[k] = nb.y[k].squaredNorm();
-        nb.n[k] = down.normal;
-        nb.m[k] = down.mass;
-        k += down.mass > 0 && nb.d2[k] < 1;
-        continue;
+        ++k;
       }
-      nb.y[k] = (S.point(j) - q) * inv_r;
-      nb.d2[k] = nb.y[k].squaredNorm();
-      nb.n[k] = normals[j];
-      nb.m[k] = S.mass(j);
-      ++k;
-    }
+    };
+    if (pool) copy(std::true_type());
+    else copy(std::false_type());
     nb.index.resize(k); nb.y.resize(k); nb.d2.resize(k); nb.n.resize(k); nb.m.resize(k);
     if (view.normal_overrides)
       for (const auto& o : *view.normal_overrides)
@@ -456,7 +486,7 @@ public:
     const PSS_sample_set_3& S = *m_samples;
     const Fit_view& view = fit_view_of(S);
     const double R = projection_pool_radius * m_t;
-    const bool pooled = view.pool && view.pool->radius - (x - view.pool->center).norm() >= R;
+    const bool pooled = view.pool && view.pool->holds(x, R);
     thread_local Neighbor_pool pool;
     thread_local std::vector<Neighbor> found;
     std::optional<Fit_context> context;
