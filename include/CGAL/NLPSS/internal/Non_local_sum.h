@@ -372,6 +372,11 @@ public:
     for (std::size_t l = 0; l + 1 < m_leaf_begin.size(); ++l)
       for (std::uint32_t t = m_leaf_begin[l]; t < m_leaf_begin[l + 1]; ++t) m_leaf_at[t] = std::uint32_t(l);
     if (m.exclusion > 0) {
+      m_tree_x.resize(N); m_tree_y.resize(N); m_tree_z.resize(N);
+      for (std::size_t t = 0; t < N; ++t) {
+        const Vector3& p = m.samples->point(m_order[t]);
+        m_tree_x[t] = p.x(); m_tree_y[t] = p.y(); m_tree_z[t] = p.z();
+      }
       if (!m.exclusion_grid) throw Invalid_parameter("the clustered sum needs the exclusion grid");
       // The leaf and position of every sample in the grid's order: the exclusion balls read
       // them in sequence (looked up by sample, the random accesses were most of their cost).
@@ -667,15 +672,18 @@ private:
     const Eigen::Index M = plan.candidates;
     C.resize(M, PP);
     thread_local std::vector<float> factor;
-    thread_local std::vector<double> value;
+    thread_local std::vector<double> value, px, py, pz;  // the candidates' values and positions
+    const bool exclusion = m.exclusion > 0;
     factor.resize(M);
     if (sums) value.resize(M);
+    if (exclusion) { px.resize(M); py.resize(M); pz.resize(M); }
     for (const auto& r : plan.ranges)
       for (std::uint32_t t = r.begin; t < r.end; ++t) {
         const Eigen::Index j = r.offset + (t - r.begin);
         C.row(j) = Eigen::Map<const Eigen::RowVectorXf>(&m_rows[std::size_t(t) * PP], PP) - mean.transpose();
         factor[j] = r.factor;
         if (sums) value[j] = m_tree_values[t];
+        if (exclusion) { px[j] = m_tree_x[t]; py[j] = m_tree_y[t]; pz[j] = m_tree_z[t]; }
       }
     // ||q - y||^2 = |q|^2 + |y|^2 - 2 q.y as a matrix product: each row read once per block.
     const Eigen::VectorXf cn = C.rowwise().squaredNorm();
@@ -691,44 +699,50 @@ private:
     D = (-(D.array().max(0.f) * scale)).exp().matrix();  // eq. (9)
     D = (D.array() > negligible_weight).select(D.array(), 0.f).matrix();
     D.array().rowwise() *= Eigen::Map<const Eigen::ArrayXf>(factor.data(), M).transpose();
-    // The exclusion balls: no weight for the samples around each query's base point. Of the
-    // hundreds of samples in a ball, most are in leaves the plan does not visit: the state of
-    // every leaf (-1 not visited, -2 holding candidates, h >= 0 in the whole node plan.whole[h])
-    // sorts them with one look-up in a small array. slot[t]: the candidate index of position t,
-    // or -1. Both are all -1 between calls.
-    thread_local std::vector<std::int32_t> slot, leaf_state;
-    if (slot.size() != m.N) slot.assign(m.N, -1);
-    if (leaf_state.size() != m_leaf_node.size()) leaf_state.assign(m_leaf_node.size(), -1);
-    auto mark = [&](bool set) {
-      for (std::size_t h = 0; h < plan.whole.size(); ++h) {
-        const Node& nd = m_nodes[plan.whole[h]];
-        std::fill(leaf_state.begin() + nd.first_leaf, leaf_state.begin() + nd.last_leaf, set ? std::int32_t(h) : -1);
-      }
-      for (const auto& r : plan.ranges) {
-        leaf_state[m_leaf_at[r.begin]] = set ? -2 : -1;
-        for (std::uint32_t t = r.begin; t < r.end; ++t) slot[t] = set ? std::int32_t(r.offset + (t - r.begin)) : -1;
-      }
-    };
-    mark(true);
-    // Per query: the positions in its ball that lie in whole nodes, with the node's index.
+    // The exclusion balls: no weight for the samples around each query's base point. The
+    // candidates by their distances to it, all of them (a vectorised pass over the block's
+    // candidates: at 413k samples, walking the grid of cubes for them was 11.6 % of the
+    // construction); the members of the nodes taken whole, rare, from the grid of cubes: the
+    // state of every leaf (-1 not whole, h >= 0 in the whole node plan.whole[h]) sorts a ball's
+    // samples with one look-up in a small array, all -1 between calls.
     thread_local std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> excluded;
     excluded.resize(n);
-    const std::int32_t* states = leaf_state.data();
-    const std::int32_t* slots = slot.data();
-    const Exclusion_entry* entry = m_exclusion_entry.data();
-    for (std::size_t a = 0; a < n; ++a) {
-      excluded[a].clear();
-      if (!(m.exclusion > 0)) continue;
-      auto& ex = excluded[a];
-      m.exclusion_grid->for_each_entry_within(c[a], [&](std::uint32_t e) {
-        const std::int32_t state = states[entry[e].leaf];
-        if (state == -1) return;
-        const std::uint32_t t = entry[e].position;
-        if (state >= 0) ex.emplace_back(t, std::uint32_t(state));
-        else if (slots[t] >= 0) D(Eigen::Index(a), slots[t]) = 0;
-      });
+    for (std::size_t a = 0; a < n; ++a) excluded[a].clear();
+    if (exclusion && M > 0) {
+      const double ex2 = m.exclusion * m.exclusion;
+      const double* X = px.data();
+      const double* Yp = py.data();
+      const double* Z = pz.data();
+      for (std::size_t a = 0; a < n; ++a) {
+        const double cx = c[a].x(), cy = c[a].y(), cz = c[a].z();
+        float* row = &D(Eigen::Index(a), 0);
+        for (Eigen::Index j = 0; j < M; ++j) {
+          const double dx = X[j] - cx, dy = Yp[j] - cy, dz = Z[j] - cz;
+          row[j] = dx * dx + dy * dy + dz * dz < ex2 ? 0.f : row[j];
+        }
+      }
     }
-    mark(false);
+    if (exclusion && !plan.whole.empty()) {
+      thread_local std::vector<std::int32_t> leaf_state;
+      if (leaf_state.size() != m_leaf_node.size()) leaf_state.assign(m_leaf_node.size(), -1);
+      auto mark = [&](bool set) {
+        for (std::size_t h = 0; h < plan.whole.size(); ++h) {
+          const Node& nd = m_nodes[plan.whole[h]];
+          std::fill(leaf_state.begin() + nd.first_leaf, leaf_state.begin() + nd.last_leaf, set ? std::int32_t(h) : -1);
+        }
+      };
+      mark(true);
+      const std::int32_t* states = leaf_state.data();
+      const Exclusion_entry* entry = m_exclusion_entry.data();
+      for (std::size_t a = 0; a < n; ++a) {
+        auto& ex = excluded[a];
+        m.exclusion_grid->for_each_entry_within(c[a], [&](std::uint32_t e) {
+          const std::int32_t state = states[entry[e].leaf];
+          if (state >= 0) ex.emplace_back(entry[e].position, std::uint32_t(state));
+        });
+      }
+      mark(false);
+    }
     // The nodes taken whole, for each query by its own modelled weight, minus their members in
     // its exclusion ball.
     thread_local std::vector<double> wn;
@@ -801,6 +815,7 @@ private:
   struct Exclusion_entry { std::uint32_t leaf, position; };
   std::vector<Exclusion_entry> m_exclusion_entry;  // per entry of the exclusion grid
   std::vector<double> m_tree_values;      // the values in tree order
+  std::vector<double> m_tree_x, m_tree_y, m_tree_z;  // the samples' positions in tree order (with an exclusion ball)
 };
 
 // The sum that `prm` selects, over `d`.
