@@ -395,30 +395,42 @@ public:
     // itself), without the left-out sample, with the cell downdate.
     auto copy = [&](auto from_pool) {
       constexpr bool P = decltype(from_pool)::value;
-      for (std::size_t i = 0; i < found.size(); ++i) {
-        const std::uint32_t a = found[i].first;
+      // Locals, not the thread-local vectors' members: the stores into nb would otherwise
+      // reload them, and re-reading y_i for |y_i|^2 stalled on the store just made.
+      const Neighbor* f = found.data();
+      const std::size_t count = found.size();
+      std::uint32_t* out_index = nb.index.data();
+      Vector3* out_y = nb.y.data();
+      double* out_d2 = nb.d2.data();
+      Vector3* out_n = nb.n.data();
+      double* out_m = nb.m.data();
+      for (std::size_t i = 0; i < count; ++i) {
+        const std::uint32_t a = f[i].first;
         const std::uint32_t j = P ? pool->index[a] : a;
         if (j == skip) continue;
-        nb.index[k] = j;
+        out_index[k] = j;
         if (j == replaced) {
           // The cell without the left-out sample: dropped if empty or out of the support.
-          nb.y[k] = (down.point - q) * inv_r;
-          nb.d2[k] = nb.y[k].squaredNorm();
-          nb.n[k] = down.normal;
-          nb.m[k] = down.mass;
-          k += down.mass > 0 && nb.d2[k] < 1;
+          const Vector3 y = (down.point - q) * inv_r;
+          out_y[k] = y;
+          out_d2[k] = y.squaredNorm();
+          out_n[k] = down.normal;
+          out_m[k] = down.mass;
+          k += down.mass > 0 && out_d2[k] < 1;
           continue;
         }
+        Vector3 y;
         if (P) {
-          nb.y[k] = (Vector3(pool->x[a], pool->y[a], pool->z[a]) - q) * inv_r;
-          nb.n[k] = view.normals ? normals[j] : Vector3(pool->nx[a], pool->ny[a], pool->nz[a]);
-          nb.m[k] = pool->mass[a];
+          y = (Vector3(pool->x[a], pool->y[a], pool->z[a]) - q) * inv_r;
+          out_n[k] = view.normals ? normals[j] : Vector3(pool->nx[a], pool->ny[a], pool->nz[a]);
+          out_m[k] = pool->mass[a];
         } else {
-          nb.y[k] = (S.point(j) - q) * inv_r;
-          nb.n[k] = normals[j];
-          nb.m[k] = S.mass(j);
+          y = (S.point(j) - q) * inv_r;
+          out_n[k] = normals[j];
+          out_m[k] = S.mass(j);
         }
-        nb.d2[k] = nb.y[k].squaredNorm();
+        out_y[k] = y;
+        out_d2[k] = y.squaredNorm();
         ++k;
       }
     };
