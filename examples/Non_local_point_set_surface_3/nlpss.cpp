@@ -110,8 +110,9 @@ LM local_model(const Options& o, const std::shared_ptr<const CGAL::PSS_sample_se
 {
   const LM model(samples, o.t0 ? *o.t0 : CGAL::NLPSS::Length::spacings(1));
   if (o.t0) return model;
-  say("choosing the scale of the local " + o.op + " by cross-validation");
-  const CGAL::NLPSS::Scale_selection sel = CGAL::NLPSS::select_local_scale<CT>(model);
+  Progress progress("choosing the scale of the local " + o.op + " by cross-validation");
+  const CGAL::NLPSS::Scale_selection sel = CGAL::NLPSS::select_local_scale<CT>(model, {}, 4000, progress.callback());
+  progress.finish();
   check_interrupted();
   say("local scale t = " + fmt(sel.scale) + " (" + fmt(sel.scale / samples->average_spacing()) + " s, cross-validated)");
   if (selection) *selection = sel;

@@ -23,14 +23,6 @@ namespace CGAL {
 namespace NLPSS {
 
 /// \ingroup PkgNLPSSRef
-/// Thrown by constructors when the `callback` asked to stop.
-class Operation_cancelled : public std::runtime_error
-{
-public:
-  Operation_cancelled() : std::runtime_error("NLPSS: cancelled by the callback") {}
-};
-
-/// \ingroup PkgNLPSSRef
 /// The value, normal and non-local terms of f_NL at a point.
 struct NLPSS_evaluation
 {

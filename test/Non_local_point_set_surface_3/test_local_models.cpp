@@ -14,8 +14,10 @@
 #include <gtest/gtest.h>
 #include <nlpss_test_shapes.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <limits>
+#include <vector>
 
 using namespace nlpss_test;
 using CGAL::NLPSS::Length;
@@ -210,6 +212,34 @@ TEST(AllModels, LocalScaleSelectionPrefersLargeScalesOnASphereAndChecksCandidate
   const auto given = CGAL::NLPSS::select_local_scale<CGAL::Sequential_tag>(apss, {0.1});
   EXPECT_FALSE(given.automatic);
   EXPECT_EQ(given.scale, 0.1);
+}
+
+// The selection reports its progress (increasing, ending at 1) and stops when the callback
+// says so, by Operation_cancelled, in either stage it is asked in.
+TEST(AllModels, LocalScaleSelectionReportsProgressAndCanBeCancelled)
+{
+  Noisy_case c("sphere", 3000);
+  const CGAL::APSS_surface_3<K> apss(c.samples, Length::spacings(1));
+  std::vector<double> seen;
+  const auto sel = CGAL::NLPSS::select_local_scale<CGAL::Parallel_tag>(apss, {}, 1000, [&](double f) {
+    seen.push_back(f);
+    return true;
+  });
+  EXPECT_TRUE(sel.automatic);
+  ASSERT_GT(seen.size(), 10u);
+  EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
+  EXPECT_GT(seen.front(), 0.0);
+  EXPECT_DOUBLE_EQ(seen.back(), 1.0);
+  for (const double stop_at : {0.05, 0.3, 0.9}) {
+    std::size_t calls_after = 0;
+    bool stopped = false;
+    EXPECT_THROW(CGAL::NLPSS::select_local_scale<CGAL::Parallel_tag>(apss, {}, 1000, [&](double f) {
+      if (stopped) ++calls_after;
+      stopped = stopped || f >= stop_at;
+      return !stopped;
+    }), CGAL::NLPSS::Operation_cancelled) << stop_at;
+    EXPECT_EQ(calls_after, 0u) << stop_at;
+  }
 }
 
 TEST(HPSS, InterpolatesSamplesAndIsSmoothBetween)

@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <vector>
 
 namespace CGAL {
@@ -71,18 +72,19 @@ class Independent_normals
 {
 public:
   template <class ConcurrencyTag>
-  void build(const PSS_sample_set_3& S, std::size_t k)
+  void build(const PSS_sample_set_3& S, std::size_t k, const Callback& callback = Callback())
   {
     m_S = &S;
     m_k = (std::min)(k, S.size() - 1);
     m_normals.resize(S.size());
     m_reach.resize(S.size());
-    parallel_for<ConcurrencyTag>(S.size(), [&](std::size_t j) {
+    const bool done = parallel_for<ConcurrencyTag>(S.size(), [&](std::size_t j) {
       thread_local std::vector<Neighbor> nb;
       S.k_nearest(S.point(j), m_k + 1, nb);
       m_reach[j] = nb.back().second;
       m_normals[j] = estimate(j, nb, std::uint32_t(-1));
-    });
+    }, callback);
+    if (!done) throw Operation_cancelled();
   }
 
   const std::vector<Vector3>& normals() const { return m_normals; }
@@ -134,7 +136,8 @@ private:
 template <class ConcurrencyTag, class LocalModel>
 Scale_selection select_scale(const LocalModel& model, const std::vector<double>& candidates,
                              const std::vector<std::size_t>& queries, const std::vector<Vector3>& base,
-                             const std::vector<Vector3>& base_n, const Independent_normals& normals)
+                             const std::vector<Vector3>& base_n, const Independent_normals& normals,
+                             const Callback& callback = Callback())
 {
   Scale_selection sel;
   sel.queries = queries.size();
@@ -144,7 +147,7 @@ Scale_selection select_scale(const LocalModel& model, const std::vector<double>&
   std::vector<LocalModel> models;
   for (double t : candidates) models.push_back(model.at_scale(Length::absolute(t)));
   std::vector<double> r(T * Q, 0.0);
-  parallel_for<ConcurrencyTag>(Q, [&](std::size_t a) {
+  const bool done = parallel_for<ConcurrencyTag>(Q, [&](std::size_t a) {
     const std::size_t i = queries[a];
     thread_local std::vector<std::pair<std::uint32_t, Vector3>> overrides;
     normals.without(i, overrides);
@@ -161,7 +164,8 @@ Scale_selection select_scale(const LocalModel& model, const std::vector<double>&
       const double res = height - s.offset_along(base[a], base_n[a]);
       r[k * Q + a] = std::isfinite(res) ? res : 0.0;
     }
-  });
+  }, callback);
+  if (!done) throw Operation_cancelled();
   // Winsorised mean squares: residuals beyond 5 robust standard deviations (outliers, samples
   // across a sharp edge from their footprint) count as that bound.
   std::vector<double> a(Q);
@@ -248,12 +252,15 @@ within [`local_scale_pilot_min`, `local_scale_pilot_max`] spacings (skipped when
 
 Use it as `model.at_scale(NLPSS::Length::absolute(select_local_scale(model).scale))`; the
 scale `model` was built with is not used. `candidates` are absolute and increasing; by default
-2 to 32 average spacings in ratio sqrt 2. Throws `Invalid_parameter` for a non-positive or
-non-finite candidate.
+2 to 32 average spacings in ratio sqrt 2. `callback`, if given, is called with the progress in
+[0, 1] (about 200 times per pass, from the calling thread); returning false stops the
+selection, which then throws `Operation_cancelled`. Throws `Invalid_parameter` for a
+non-positive or non-finite candidate.
 */
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class LocalModel>
 Scale_selection select_local_scale(const LocalModel& model, std::vector<double> candidates = {},
-                                   std::size_t queries = 4000)
+                                   std::size_t queries = 4000,
+                                   const std::function<bool(double)>& callback = std::function<bool(double)>())
 {
   const PSS_sample_set_3& S = model.samples();
   if (candidates.empty()) candidates = internal::candidate_scales(S.average_spacing(), largest_local_scale_candidate);
@@ -261,28 +268,36 @@ Scale_selection select_local_scale(const LocalModel& model, std::vector<double> 
     if (!(t > 0) || !std::isfinite(t)) throw Invalid_parameter("select_local_scale: candidate scales must be positive and finite");
   std::sort(candidates.begin(), candidates.end());
   const std::vector<std::size_t> q = internal::spread_samples(S, queries);
+  // Progress: the normals, then each pass's footprints and scores (a second pass is assumed;
+  // the bar jumps to the end without it).
+  const internal::Stage_callbacks stages(callback, {0.1, 0.05, 0.4, 0.05, 0.4});
   internal::Independent_normals normals;
-  normals.build<ConcurrencyTag>(S, 18);
+  normals.build<ConcurrencyTag>(S, 18, stages[0]);
   const double s = S.average_spacing();
   std::vector<Vector3> base(q.size()), base_n(q.size());
-  auto select_over_pilot = [&](double pilot_scale) {
+  auto select_over_pilot = [&](double pilot_scale, std::size_t stage) {
     const LocalModel pilot = model.at_scale(Length::absolute(pilot_scale));
-    internal::parallel_for<ConcurrencyTag>(q.size(), [&](std::size_t a) {
+    const bool done = internal::parallel_for<ConcurrencyTag>(q.size(), [&](std::size_t a) {
       const PSS_projection c = pilot.project(S.point(q[a]));
       const bool ok = c.point.allFinite() && c.normal.allFinite();
       base[a] = ok ? c.point : S.point(q[a]);
       base_n[a] = ok ? c.normal : S.normal(q[a]);
-    });
-    Scale_selection sel = internal::select_scale<ConcurrencyTag>(model, candidates, q, base, base_n, normals);
+    }, stages[stage]);
+    if (!done) throw Operation_cancelled();
+    Scale_selection sel = internal::select_scale<ConcurrencyTag>(model, candidates, q, base, base_n, normals, stages[stage + 1]);
     sel.pilot_scale = pilot_scale;
     return sel;
   };
-  const Scale_selection first = select_over_pilot(Parameters().t0.resolve(s));
-  if (!first.automatic) return first;
+  auto finished = [&](const Scale_selection& sel) {
+    if (!stages.done(4)) throw Operation_cancelled();
+    return sel;
+  };
+  const Scale_selection first = select_over_pilot(Parameters().t0.resolve(s), 1);
+  if (!first.automatic) return finished(first);
   const double pilot = (std::max)(local_scale_pilot_min * s,
                                   (std::min)(local_scale_pilot_factor * first.scale, local_scale_pilot_max * s));
-  if (std::abs(std::log(pilot / first.pilot_scale)) < std::log(1.1)) return first;
-  return select_over_pilot(pilot);
+  if (std::abs(std::log(pilot / first.pilot_scale)) < std::log(1.1)) return finished(first);
+  return finished(select_over_pilot(pilot, 3));
 }
 } // namespace NLPSS
 } // namespace CGAL

@@ -63,6 +63,14 @@ private:
 };
 
 /// \ingroup PkgNLPSSRef
+/// Thrown by constructors and `select_local_scale()` when the `callback` asked to stop.
+class Operation_cancelled : public std::runtime_error
+{
+public:
+  Operation_cancelled() : std::runtime_error("NLPSS: cancelled by the callback") {}
+};
+
+/// \ingroup PkgNLPSSRef
 /// Thrown when a parameter is out of its domain (non-positive scale, `t1 >= t0`, `n < 1`, ...).
 class Invalid_parameter : public std::invalid_argument
 {
