@@ -113,6 +113,7 @@ check(flipped_normals.ply 0 "nlpss: re-oriented the normals of 'flipped_normals.
 # items and no properties); the driver checks the header first (check_PLY_header).
 check(property_before_element.ply 1 "property_before_element.ply': malformed ply file \\(a 'property' line before any 'element'")
 check(element_without_properties.ply 1 "element_without_properties.ply': malformed ply file \\(an element with 5555555555555 items and no 'property' line")
+check(vertex_without_xyz.ply 1 "vertex_without_xyz.ply': malformed ply file \\(the vertex element has no 'x', 'y' and 'z' properties")
 foreach(f empty.ply nan.ply same_point.xyz random_bytes.ply zero_normals.ply flipped_normals.ply)
   check(${f} 1 "nlpss: error: '${f}'" COMMAND info)
 endforeach()

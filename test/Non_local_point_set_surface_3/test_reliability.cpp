@@ -93,6 +93,7 @@ const std::vector<Case>& catalogue()
       {"random_bytes.ply", Expect::read_fails, ""},
       {"property_before_element.ply", Expect::read_fails, ""},     // found by the fuzzer
       {"element_without_properties.ply", Expect::read_fails, ""},  // found by the fuzzer
+      {"vertex_without_xyz.ply", Expect::read_fails, ""},          // CGAL: 10 points at the origin
       {"random_bytes.xyz", Expect::read_fails, ""},
       {"random_bytes.off", Expect::read_fails, ""},
       {"zero_normals.ply", Expect::invalid_point_set, "sample 0 has a zero, NaN or infinite normal"},
@@ -275,6 +276,8 @@ TEST(BadInput, PlyHeaderCheckRejectsWhatCrashesCgalsReader)
   EXPECT_NE(why.find("'property' line before any 'element'"), std::string::npos) << why;
   EXPECT_FALSE(check("element_without_properties.ply", &why));
   EXPECT_NE(why.find("an element with 5555555555555 items and no 'property' line"), std::string::npos) << why;
+  EXPECT_FALSE(check("vertex_without_xyz.ply", &why));
+  EXPECT_NE(why.find("the vertex element has no 'x', 'y' and 'z' properties"), std::string::npos) << why;
   EXPECT_FALSE(check("random_bytes.ply", &why));
   EXPECT_FALSE(check("empty.ply", &why));
   for (const char* f : {"coplanar.ply", "nan.ply", "inf.ply", "header_only.ply", "lying_header.ply", "truncated_binary.ply",

@@ -25,8 +25,9 @@ item then reads nothing and never fails: a header that claims 5 555 555 555 555 
 without properties exhausts memory, whatever the file's size (found by the fuzzer too,
 `element_without_properties.ply`). This function rejects both and other malformed headers (no
 `ply` signature, no valid `format` line, an `element` line without a type and a count, an
-element with items but no `property` line, a `property` line without a type and a name, no
-`end_header`), so that such files get a clean error.
+element with items but no `property` line, a `vertex` element with items but without `x`, `y`
+and `z` properties (CGAL's reader would return that many points at the origin), a `property`
+line without a type and a name, no `end_header`), so that such files get a clean error.
 
 Reads the header from the current position and puts the stream back where it was.
 \returns true if the header is well formed; otherwise false and the reason in `why` (if given).
@@ -45,9 +46,12 @@ inline bool check_PLY_header(std::istream& is, std::string* why = nullptr)
     std::string line;
     std::size_t n = 0, elements = 0, properties = 0;  // properties of the current element
     long long items = 0;                              // items of the current element
+    bool vertices = false, x = false, y = false, z = false;  // the current element's, if it is the vertices
     auto element_ends = [&](std::size_t line) {
       if (elements > 0 && items > 0 && properties == 0)
         return fail("an element with " + std::to_string(items) + " items and no 'property' line", line);
+      if (vertices && items > 0 && !(x && y && z))
+        return fail("the vertex element has no 'x', 'y' and 'z' properties", line);
       return true;
     };
     bool ended = false;
@@ -72,12 +76,15 @@ inline bool check_PLY_header(std::istream& is, std::string* why = nullptr)
         ++elements;
         items = count;
         properties = 0;
+        vertices = type == "vertex" || type == "vertices";  // the names CGAL's reader takes points from
+        x = y = z = false;
       } else if (keyword == "property") {
         std::string type, name;
         if (elements == 0) ok = fail("a 'property' line before any 'element' line", n);
         else if (!(iss >> type >> name)) ok = fail("a 'property' line needs a type and a name", n);
         else if (type == "list" && !(iss >> name)) ok = fail("a 'property list' line needs two types and a name", n);
         ++properties;
+        if (type != "list") { x = x || name == "x"; y = y || name == "y"; z = z || name == "z"; }
       } else if (keyword == "end_header") {
         ok = element_ends(n);
         ended = true;

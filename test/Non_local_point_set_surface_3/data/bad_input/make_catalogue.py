@@ -73,6 +73,9 @@ write("property_before_element.ply", "ply\nformat ascii 1.0\nproperty float x\ne
 # item without reading a byte, so a header claiming 5.5e12 vertices exhausts memory (found by the
 # fuzzer; its raw input is fuzz/ply_element_without_properties).
 write("element_without_properties.ply", "ply\nformat ascii 1.0\nelement vertex 5555555555555\nend_header\n0 0 0\n")
+# A vertex element without x, y, z: CGAL 5.5's reader returns its 10 items as points at the origin.
+write("vertex_without_xyz.ply", "ply\nformat ascii 1.0\nelement vertex 10\nproperty float intensity\nend_header\n" +
+      "".join("%d\n" % i for i in range(10)))
 # Found by the fuzzer (raw input fuzz/xyz_near_line_far_outlier without its first byte): 89
 # samples on a line, one beside it, one 9000 away; its projection onto the fit extrapolates.
 rnd = bytes(rng.getrandbits(8) for _ in range(1024))
