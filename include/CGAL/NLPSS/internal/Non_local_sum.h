@@ -368,10 +368,10 @@ public:
       std::copy_n(&Y[std::size_t(m_order[t]) * P], P, &m_rows[t * m_PP]);
       m_position[m_order[t]] = std::uint32_t(t);
     }
-    m_leaf_at.resize(N);
-    for (std::size_t l = 0; l + 1 < m_leaf_begin.size(); ++l)
-      for (std::uint32_t t = m_leaf_begin[l]; t < m_leaf_begin[l + 1]; ++t) m_leaf_at[t] = std::uint32_t(l);
     if (m.exclusion > 0) {
+      std::vector<std::uint32_t> leaf_at(N);  // the leaf of every position
+      for (std::size_t l = 0; l + 1 < m_leaf_begin.size(); ++l)
+        for (std::uint32_t t = m_leaf_begin[l]; t < m_leaf_begin[l + 1]; ++t) leaf_at[t] = std::uint32_t(l);
       m_tree_x.resize(N); m_tree_y.resize(N); m_tree_z.resize(N);
       for (std::size_t t = 0; t < N; ++t) {
         const Vector3& p = m.samples->point(m_order[t]);
@@ -384,7 +384,7 @@ public:
       m_exclusion_entry.resize(g.entries());
       for (std::uint32_t e = 0; e < g.entries(); ++e) {
         const std::uint32_t t = m_position[g.sample(e)];
-        m_exclusion_entry[e] = {m_leaf_at[t], t};
+        m_exclusion_entry[e] = {leaf_at[t], t};
       }
     }
     m_value_sum.assign(m_nodes.size(), 0.0);
@@ -811,7 +811,6 @@ private:
   std::vector<float> m_mu, m_a, m_s2;   // per node: mean, 1 / (H + 2 s_k^2), s_k^2 (padded, 0)
   std::vector<double> m_value_sum;      // per node: the sum of its members' values
   std::vector<std::uint32_t> m_position;  // the position in tree order of every sample
-  std::vector<std::uint32_t> m_leaf_at;   // the leaf of every position
   struct Exclusion_entry { std::uint32_t leaf, position; };
   std::vector<Exclusion_entry> m_exclusion_entry;  // per entry of the exclusion grid
   std::vector<double> m_tree_values;      // the values in tree order
