@@ -48,7 +48,7 @@ void measure_evaluations(const Function& f, std::size_t count, const char* label
     x[k] = S.point(i) + (2 * rng.uniform() - 1) * 3 * S.average_spacing() * S.normal(i);
   }
   std::vector<double> v(count);
-  CGAL::NLPSS::internal::parallel_for<CGAL::Parallel_tag>(16, [&](std::size_t k) { v[k] = f.value(x[k]); });  // warm-up
+  CGAL::NLPSS::internal::parallel_for<CGAL::Parallel_tag>((std::min<std::size_t>)(16, count), [&](std::size_t k) { v[k] = f.value(x[k]); });  // warm-up
   auto t = Clock::now();
   CGAL::NLPSS::internal::parallel_for<CGAL::Sequential_tag>(count / 4, [&](std::size_t k) { v[k] = f.value(x[k]); });
   const double one = double(count / 4) / since(t);

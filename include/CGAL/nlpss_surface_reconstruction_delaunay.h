@@ -306,7 +306,8 @@ bool mesh_implicit_function(const Function& f, PolygonMesh& out, const NP& np, d
         const double R = std::sqrt(CGAL::squared_distance(inner, bc)) + bR;
         const K::Sphere_3 sm_sphere(inner, R * R);
         const std::size_t nv = surface_mesher_make_mesh(c2t3, oracle, sm_sphere, rep.error_bound, cv.angle,
-                                                        rep.radius_bound, rep.distance_bound, cv.topology, 20);
+                                                        rep.radius_bound, rep.distance_bound, rep.error_bound,
+                                                        cv.topology, 20);
         if (nv > 0) surface_mesher_output(c2t3, tmp);
 #endif
       } else {
@@ -328,17 +329,22 @@ bool mesh_implicit_function(const Function& f, PolygonMesh& out, const NP& np, d
           seeds.emplace_back(Point(a.x(), a.y(), a.z()), Point(b.x(), b.y(), b.z()));
         }
         auto domain = make_implicit_mesh_domain<typename Types::Domain>(fn, box, rep.error_bound / half_diag, std::move(seeds));
-        const auto criteria = make_facet_criteria<typename Types::Criteria>(cv.angle, rep.radius_bound, rep.distance_bound);
+        const auto criteria = make_facet_criteria<typename Types::Criteria>(cv.angle, rep.radius_bound, rep.distance_bound,
+                                                                         rep.error_bound);
         const auto c3t3 = make_surface_mesh_3<typename Types::C3T3>(domain, criteria, cv.topology, &progress->stop);
         if (!progress->stop.load()) mesh_3_output(c3t3, tmp);
       }
     } catch (const Cancelled_in_oracle&) {
     } catch (const CGAL::Failure_exception& e) {
       // Both CGAL meshers can stop with an error that no input check foresees: a refinement
-      // point that is already a vertex ("is already inserted on surface"; measured on 50 000
-      // noisy samples of the fandisk with both meshers, and with CGAL's own Poisson on an open
-      // plane). Other random initial points and a 4 and 16 times finer bisection failed the
-      // same way on the fandisk: reported, not retried.
+      // point that is already a vertex ("is already inserted on surface"; measured with Mesh_3
+      // on 50 000 noisy samples of the fandisk and of the studded plane, and with CGAL's own
+      // Poisson on an open plane). On the fandisk it happens 0.57-1.0 away from the data
+      // (diagonal 1.45), on sheets where the far field of Point_set_surface_implicit_function_3
+      // changes sign outside the shape and is not smooth; the open-surface rule would remove
+      // them, but Mesh_3's manifold rule refines into one point there (see
+      // make_facet_criteria()). Removing Mesh_3's own initial points did not keep it off them:
+      // reported, not retried.
       failure = e.message().empty() ? e.what() : e.message();
     }
   };

@@ -65,8 +65,54 @@ namespace internal {
 /// Topology requested from the meshers.
 enum class Mesh_topology { manifold, manifold_with_boundary, non_manifold };
 
+/*
+  Both meshers refine a facet for as long as a criterion calls it bad, and Delaunay refinement
+  is known to end only on a smooth surface. Where the zero set is not smooth, the angle
+  criterion can keep refining around one point: the refinement points converge until two of
+  them round to the same double, and the mesher stops with "is already inserted on surface".
+  Measured with sequential Mesh_3 on 50 000 noisy samples of the fandisk: the facet refined at
+  the error had its three vertices within 3e-16 of each other, the angle criterion called it
+  bad, and the point was 0.65 (45 % of the diagonal) from the data, on a spurious sheet of the
+  implicit function's far field; with this rule the run meshed (closed, face RMS 1.09 x the
+  filtered samples'). So no facet whose surface Delaunay ball is smaller than `min_radius` is
+  refined: below the bisection tolerance the oracle cannot place a point anyway, and where the
+  radius is below the distance bound no criterion but the angle can call a facet bad (the
+  facet's circumcentre is within that radius of the ball's centre).
+  Not covered: Mesh_3's manifold rule refines the largest facet at a non-manifold vertex or
+  edge without asking the criteria (in parallel Mesh_3 always, sequentially once they are met),
+  and it fails the same way there (the fandisk in parallel Mesh_3).
+*/
+template <class Point>
+bool surface_delaunay_ball_below(const Point& vertex, const Point& ball_center, double squared_min_radius)
+{
+  return CGAL::to_double(CGAL::squared_distance(vertex, ball_center)) < squared_min_radius;
+}
+
 #if CGAL_NLPSS_HAS_SURFACE_MESHER
 // ---- Surface_mesher ---------------------------------------------------------------------
+
+/// Surface_mesher's default criteria, with no refinement of facets whose surface Delaunay
+/// ball is smaller than a minimal radius (see `surface_delaunay_ball_below()`).
+template <class Tr>
+class Surface_mesher_criteria_3 : public CGAL::Surface_mesh_default_criteria_3<Tr>
+{
+  using Base = CGAL::Surface_mesh_default_criteria_3<Tr>;
+  double m_squared_min_radius;
+
+public:
+  using typename Base::FT;
+  using typename Base::Quality;
+  using typename Base::Facet;
+  Surface_mesher_criteria_3(FT angle, FT radius, FT distance, double min_radius)
+    : Base(angle, radius, distance), m_squared_min_radius(min_radius * min_radius) {}
+
+  bool is_bad(const Facet& f, Quality& q) const
+  {
+    const bool bad = Base::is_bad(f, q);  // q is also wanted for facets that are not bad
+    return bad && !surface_delaunay_ball_below(f.first->vertex((f.second + 1) & 3)->point(),
+                                               f.first->get_facet_surface_center(f.second), m_squared_min_radius);
+  }
+};
 
 /// The triangulation used by `make_surface_mesh` for the kernel K.
 template <class K>
@@ -76,12 +122,13 @@ using Surface_mesher_triangulation_3 =
 /*
   Meshes the zero level of `f` inside `sphere` with Surface_mesher into `c2t3`.
   `absolute_error` is the bisection tolerance (Implicit_surface_3 takes it relative to the
-  sphere radius). Returns the number of vertices of the triangulation.
+  sphere radius); no facet whose surface Delaunay ball is smaller than `min_radius` is refined.
+  Returns the number of vertices of the triangulation.
 */
 template <class C2T3, class Function, class Sphere>
 std::size_t surface_mesher_make_mesh(C2T3& c2t3, const Function& f, const Sphere& sphere,
                                      double absolute_error, double angle, double radius, double distance,
-                                     Mesh_topology topology, int initial_points)
+                                     double min_radius, Mesh_topology topology, int initial_points)
 {
   using Tr = typename C2T3::Triangulation;
   using GT = typename Tr::Geom_traits;
@@ -91,7 +138,7 @@ std::size_t surface_mesher_make_mesh(C2T3& c2t3, const Function& f, const Sphere
   const double R = std::sqrt(CGAL::to_double(sphere.squared_radius()));
   std::function<FT(Point)> fn = [f](const Point& p) { return FT(f(p)); };
   const Surface surface{fn, typename GT::Sphere_3(sphere.center(), sphere.squared_radius()), FT(absolute_error / R)};
-  const CGAL::Surface_mesh_default_criteria_3<Tr> criteria{FT(angle), FT(radius), FT(distance)};
+  const Surface_mesher_criteria_3<Tr> criteria{FT(angle), FT(radius), FT(distance), min_radius};
   switch (topology) {
   case Mesh_topology::manifold:
     CGAL::make_surface_mesh(c2t3, surface, criteria, CGAL::Manifold_tag(), initial_points); break;
@@ -144,6 +191,28 @@ private:
   std::vector<typename K::Segment_3> m_seeds;
 };
 
+/// Mesh_3's facet criteria, with no refinement of facets whose surface Delaunay ball is
+/// smaller than a minimal radius (see `surface_delaunay_ball_below()`).
+template <class Tr>
+class Mesh_3_facet_criteria : public CGAL::Mesh_facet_criteria_3<Tr>
+{
+  using Base = CGAL::Mesh_facet_criteria_3<Tr>;
+  double m_squared_min_radius;
+
+public:
+  using typename Base::Is_facet_bad;
+  Mesh_3_facet_criteria(double angle, double radius, double distance, double min_radius)
+    : Base(angle, radius, distance), m_squared_min_radius(min_radius * min_radius) {}
+
+  Is_facet_bad operator()(const Tr& tr, const typename Tr::Facet& f) const
+  {
+    const auto& p = tr.geom_traits().construct_point_3_object()(tr.point(f.first, (f.second + 1) & 3));
+    if (surface_delaunay_ball_below(p, f.first->get_facet_surface_center(f.second), m_squared_min_radius))
+      return Is_facet_bad();
+    return Base::operator()(tr, f);
+  }
+};
+
 /// The Mesh_3 types for an implicit domain over kernel K.
 template <class K, class ConcurrencyTag>
 struct Mesh_3_types
@@ -156,7 +225,8 @@ struct Mesh_3_types
 #endif
   using Tr = typename CGAL::Mesh_triangulation_3<Domain, CGAL::Default, Tag>::type;
   using C3T3 = CGAL::Mesh_complex_3_in_triangulation_3<Tr>;
-  using Criteria = CGAL::Mesh_criteria_3<Tr>;
+  using Criteria = CGAL::Mesh_criteria_3<Tr, CGAL::Mesh_edge_criteria_3<Tr>, Mesh_3_facet_criteria<Tr>,
+                                         CGAL::Mesh_cell_criteria_3<Tr>>;
 };
 
 /// `Labeled_mesh_domain_3::create_implicit_mesh_domain(f, bbox, relative_error_bound)`.
@@ -173,16 +243,13 @@ Domain make_implicit_mesh_domain(const Function& f, const BoundingObject& bounds
 #endif
 }
 
-/// Surface-only criteria (no cell criteria).
+/// Surface-only criteria (no cell criteria); no facet whose surface Delaunay ball is smaller
+/// than `min_radius` is refined.
 template <class Criteria>
-Criteria make_facet_criteria(double angle, double size, double distance)
+Criteria make_facet_criteria(double angle, double size, double distance, double min_radius)
 {
-  namespace p = CGAL::parameters;
-#if CGAL_NLPSS_MESH_3_NAMED_PARAMETERS
-  return Criteria(p::facet_angle(angle).facet_size(size).facet_distance(distance));
-#else
-  return Criteria(p::facet_angle = angle, p::facet_size = size, p::facet_distance = distance);
-#endif
+  return Criteria(typename Criteria::Facet_criteria(angle, size, distance, min_radius),
+                  typename Criteria::Cell_criteria(0, 0));
 }
 
 /*
