@@ -60,10 +60,12 @@ of the distance to the nearest sample, and searching the representatives from fa
 cheap (inside a shape every sample is about as far). Then
 - for `d(x) <= c t0`: `f(x)` is the surface's own implicit function, `surface.evaluate(x).value`
   (for NLPSS the f_NL of eq. (11));
-- for `d(x) >= (c + 1) t0`: `f(x)` is the <em>far field</em> `g(x)`: the signed distance to
-  the tangent planes of the `k = 8` nearest cell representatives, `g(x) = sum w_i <x - p_i, n_i> / sum w_i`
-  with `w_i = (1 - d_i^2 / d_k^2)^2` (`d_k` the distance to the k-th nearest one, so a
-  representative entering the k nearest has weight 0 and `g` is continuous);
+- for `d(x) >= (c + 1) t0`: `f(x)` is the <em>far field</em> `g(x) = (1 - 2 w(x)) d(x)`, with
+  `w` the generalized winding number of the oriented cell representatives (Barill et al.,
+  "Fast winding numbers for soups and clouds", 2018): `w(x) = sum a_i <p_i - x, n_i> / (4 pi |p_i - x|^3)`,
+  `a_i` the area the representative stands for (its number of samples times 1.2 s^2, `s` the
+  average spacing). `w` is about 1 inside a closed surface and 0 outside, and smooth (harmonic)
+  away from the data, so `g` is about `-d` inside and `+d` outside;
 - in between, `f = (1 - l) f_surface + l g` with `l = smoothstep((d - c t0) / t0)`;
 - finally `f` is replaced by `max(f, d(x) - D)`, `D = diag / 2 + (c + 1) t0` the
   <em>closing distance</em> (`diag` the samples' bounding box diagonal). No point inside a
@@ -72,12 +74,19 @@ cheap (inside a shape every sample is about as far). Then
   so that the zero set never reaches `bounding_sphere()` (where Surface_mesher may refine
   forever and Mesh_3 cuts the surface open).
 
-`g` is a first-order signed distance (positive outside for consistently oriented normals):
-far from a closed surface `f` has no zero crossing ("ghost" components), is positive outside
+Far from a closed surface `f` has no zero crossing ("ghost" components), is positive outside
 the data and negative inside, so both meshers' seed searches terminate, and the expensive
-surface evaluation is skipped where it is not used. Far from the border of an <em>open</em>
-surface, `g` continues the surface by the tangent planes of its border samples; the
-reconstruction functions remove those triangles (see `nlpss_surface_reconstruction_delaunay()`).
+surface evaluation is skipped where it is not used. The far field was first the signed distance
+to the tangent planes of the 8 nearest representatives: outside the fandisk (50 000 noisy
+samples) it changed sign on sheets 0.57-1.0 away from the data (diagonal 1.45), which the
+meshers refined before the open-surface rule removed them (Surface_mesher: 36 M calls, 66 s)
+and on which parallel Mesh_3 always failed; with the winding number both mesh it in 12-13 s
+(4.5-5.2 M calls). Beside an <em>open</em> surface `w` stays between -1/2 and 1/2, so `g` is
+positive on both sides and the zero set closes behind the border within `(c + 1) t0` of the
+data; the reconstruction functions remove the faces far from the samples (see
+`nlpss_surface_reconstruction_delaunay()`). One evaluation of `g` sums over every
+representative (cubes of `t0 / 2`: about a thousand at 50 000 samples); the meshers call it
+only far from the data.
 
 <b>Copies and threads.</b> All state (a copy of the surface, itself a shared pointer, the
 inner point and an evaluation counter) is held by a `std::shared_ptr`: copies are cheap and
@@ -250,7 +259,7 @@ private:
     Vector3 inner = Vector3::Zero();
     double inner_value = 0;
     mutable std::atomic<std::size_t> evaluations{0};
-    static constexpr std::size_t far_k = 8;
+    static constexpr std::size_t min_cells = 8;
 
     // The cell representatives that d(x) and g(x) are computed over (or the samples).
     std::shared_ptr<const PSS_sample_set_3> cells;
@@ -262,7 +271,7 @@ private:
       closing = 0.5 * samples().bbox_diagonal() + (c + 1) * t0;
       try {
         cells = PSS_sample_set_3::cell_representatives(samples(), cell_per_t0 * t0);
-        if (cells->size() < far_k) cells.reset();
+        if (cells->size() < min_cells) cells.reset();
       } catch (const NLPSS::Invalid_point_set&) {  // e.g. every representative on one line
         cells.reset();
       }
@@ -284,17 +293,23 @@ private:
 
     double far_field(const Vector3& x) const
     {
-      thread_local std::vector<NLPSS::Neighbor> nb;
+      // Each representative stands for mass x (area per sample) of the surface; about 1.2 s^2
+      // per sample (measured on the benchmark's shapes, see nlpss_surface_reconstruction_delaunay.h).
+      // Inside a closed surface w is about 1 and stays above 1/2 unless the areas are
+      // underestimated by half.
       const PSS_sample_set_3& D = data();
-      D.k_nearest(x, far_k, nb);
-      double sw = 0, sv = 0;
-      const bool found = NLPSS::internal::blend_nearest(nb, [&](std::uint32_t j, double w) {
-        sw += w;
-        sv += w * (x - D.point(j)).dot(D.normal(j));
-      });
-      // Nothing found: x is not finite, or so far that the squared distances overflow (outside).
-      if (!found) return x.allFinite() ? std::numeric_limits<double>::infinity() : std::numeric_limits<double>::quiet_NaN();
-      return sv / sw;
+      const double s = samples().average_spacing();
+      const double area_per_mass = 1.2 * s * s / (4 * 3.14159265358979323846);
+      double w = 0;
+      for (std::size_t j = 0; j < D.size(); ++j) {
+        const Vector3 r = D.point(j) - x;
+        const double r2 = r.squaredNorm();
+        if (r2 > 0) w += D.mass(j) * r.dot(D.normal(j)) / (r2 * std::sqrt(r2));
+      }
+      w *= area_per_mass;
+      const double d = std::sqrt(D.nearest(x).second);
+      if (!std::isfinite(d)) return x.allFinite() ? std::numeric_limits<double>::infinity() : std::numeric_limits<double>::quiet_NaN();
+      return (1 - 2 * w) * d;
     }
 
     double value(const Vector3& x) const

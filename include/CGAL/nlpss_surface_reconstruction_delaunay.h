@@ -337,13 +337,12 @@ bool mesh_implicit_function(const Function& f, PolygonMesh& out, const NP& np, d
     } catch (const Cancelled_in_oracle&) {
     } catch (const CGAL::Failure_exception& e) {
       // Both CGAL meshers can stop with an error that no input check foresees: a refinement
-      // point that is already a vertex ("is already inserted on surface"; measured with Mesh_3
-      // on 50 000 noisy samples of the fandisk and of the studded plane, and with CGAL's own
-      // Poisson on an open plane). On the fandisk it happens 0.57-1.0 away from the data
-      // (diagonal 1.45), on sheets where the far field of Point_set_surface_implicit_function_3
-      // changes sign outside the shape and is not smooth; the open-surface rule would remove
-      // them, but Mesh_3's manifold rule refines into one point there (see
-      // make_facet_criteria()). Removing Mesh_3's own initial points did not keep it off them:
+      // point that is already a vertex ("is already inserted on surface"), where the zero set is
+      // not smooth. Measured with Mesh_3 on 50 000 noisy samples of the fandisk and of the
+      // studded plane, on sheets of the old tangent-plane far field 0.57-1.0 away from the
+      // data; the winding-number far field has no such sheets and both mesh (see
+      // Point_set_surface_implicit_function_3). Mesh_3's manifold rule refines past the facet
+      // criteria (see make_facet_criteria()), so a sharp zero set elsewhere can still stop it:
       // reported, not retried.
       failure = e.message().empty() ? e.what() : e.message();
     }

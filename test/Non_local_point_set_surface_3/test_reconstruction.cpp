@@ -513,10 +513,12 @@ TEST(Reconstruction, Mesh3SeededOnTheDataMeshesAShapeWithThinParts)
   EXPECT_LE(e.rms, 0.01);
 }
 
-// Mesh_3 stops on 50 000 noisy samples of the fandisk with "is already inserted on surface";
-// before it reported that, it wrote dump-bug.* to the working directory and crashed there.
-// Either outcome is fine here (the error is CGAL's), as long as a failure is a clear false.
-TEST(Reconstruction, Mesh3RefinementErrorIsReportedWithoutCrashOrFiles)
+// Mesh_3 stopped on 50 000 noisy samples of the fandisk with "is already inserted on surface"
+// (after writing dump-bug.* to the working directory and crashing there), refining into one
+// point of a sheet 0.57-1.0 away from the data where the old far field (tangent planes of the
+// nearest cells) changed sign outside the shape. With the winding-number far field there is no
+// such sheet: the fandisk must mesh, closed, near the truth, and no file may be written.
+TEST(Reconstruction, Mesh3MeshesTheFandiskWithoutFarSheets)
 {
   Input in;
   if (!load_mesh(std::string(NLPSS_SHARED_DATA) + "/cgal/meshes/fandisk.off", in.mesh)) GTEST_SKIP() << "no fandisk.off";
@@ -529,31 +531,25 @@ TEST(Reconstruction, Mesh3RefinementErrorIsReportedWithoutCrashOrFiles)
   std::remove("dump-bug.binary.cgal");
   SM mesh;
   Reconstruction_report rep;
-  // Parallel Mesh_3 is not deterministic: it usually stops with the error within 90 s, but in
-  // two CI runs it refined on past the 600 s test timeout (once with this budget checked only
-  // in the oracle's calls; the callback is now called by the calling thread every 50 ms). A
-  // run still going after 180 s is cancelled through the callback, a third outcome that must
-  // be as clean.
+  // A budget far above the measured time (about 20 s) so that a refinement that runs away is
+  // reported as a failure instead of outlasting the test's timeout.
   const auto start = std::chrono::steady_clock::now();
-  const auto budget = [start](double) { return std::chrono::steady_clock::now() - start < std::chrono::seconds(180); };
+  const auto budget = [start](double) { return std::chrono::steady_clock::now() - start < std::chrono::seconds(300); };
   const bool ok = CGAL::point_set_surface_reconstruction_delaunay(
       f, mesh, NP::facet_radius(4).facet_distance(0.15).error_bound(0.03).mesher(Mesher::mesh_3).report(&rep).callback(budget));
-  std::printf("fandisk 50k Mesh_3: %s (%s)\n", ok ? "meshed" : "failed", rep.message.c_str());
   EXPECT_FALSE(std::ifstream("dump-bug.mesh").good());
   EXPECT_FALSE(std::ifstream("dump-bug.binary.cgal").good());
-  if (ok) {
-    expect_closed_manifold(mesh, 2);
-  } else if (rep.cancelled) {
-    EXPECT_EQ(num_faces(mesh), 0u);
-  } else {
-    EXPECT_NE(rep.message.find("the mesher failed (CGAL: "), std::string::npos) << rep.message;
-    EXPECT_EQ(num_faces(mesh), 0u);
-  }
+  ASSERT_TRUE(ok) << rep.message;
+  expect_closed_manifold(mesh, 2);
+  const Mesh_errors e = compare(mesh, in);
+  print("fandisk NLPSS Mesh_3", rep, e);
+  EXPECT_LE(e.rms, 0.002);            // the filtered samples: 0.00124
+  EXPECT_LE(e.from_truth_max, 0.02);  // no part of the fandisk is missing
 }
 
 // Parallel Mesh_3 throws its refinement errors while the failing thread holds the locks of
 // its conflict zone; left locked, a thread of higher priority needing one of those cells spins
-// for ever (the fandisk test above hung one CI run in a few). The error's dump hook, the one
+// for ever (the fandisk test above, with the old far field, hung one CI run in a few). The error's dump hook, the one
 // code that runs in the failing thread before the throw, must release them.
 #ifdef CGAL_LINKED_WITH_TBB
 TEST(Reconstruction, Mesh3ErrorHookReleasesTheFailingThreadsLocks)

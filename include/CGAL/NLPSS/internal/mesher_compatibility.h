@@ -73,14 +73,15 @@ enum class Mesh_topology { manifold, manifold_with_boundary, non_manifold };
   Measured with sequential Mesh_3 on 50 000 noisy samples of the fandisk: the facet refined at
   the error had its three vertices within 3e-16 of each other, the angle criterion called it
   bad, and the point was 0.65 (45 % of the diagonal) from the data, on a spurious sheet of the
-  implicit function's far field; with this rule the run meshed (closed, face RMS 1.09 x the
-  filtered samples'). So no facet whose surface Delaunay ball is smaller than `min_radius` is
+  implicit function's far field as it was then (tangent planes); with this rule the run meshed
+  (closed, face RMS 1.09 x the filtered samples'). So no facet whose surface Delaunay ball is smaller than `min_radius` is
   refined: below the bisection tolerance the oracle cannot place a point anyway, and where the
   radius is below the distance bound no criterion but the angle can call a facet bad (the
   facet's circumcentre is within that radius of the ball's centre).
   Not covered: Mesh_3's manifold rule refines the largest facet at a non-manifold vertex or
   edge without asking the criteria (in parallel Mesh_3 always, sequentially once they are met),
-  and it fails the same way there (the fandisk in parallel Mesh_3).
+  and it failed the same way there (the fandisk in parallel Mesh_3, before the far field
+  became a winding number).
 */
 template <class Point>
 bool surface_delaunay_ball_below(const Point& vertex, const Point& ball_center, double squared_min_radius)
