@@ -80,7 +80,7 @@ surface evaluation is skipped where it is not used. The far field was first the 
 to the tangent planes of the 8 nearest representatives: outside the fandisk (50 000 noisy
 samples) it changed sign on sheets 0.57-1.0 away from the data (diagonal 1.45), which the
 meshers refined before the open-surface rule removed them (Surface_mesher: 36 M calls, 66 s)
-and on which parallel Mesh_3 always failed; with the winding number both mesh it in 12-13 s
+and on which parallel Mesh_3 always failed; with the winding number both mesh it in 11.8-13.1 s
 (4.5-5.2 M calls). Beside an <em>open</em> surface `w` stays between -1/2 and 1/2, so `g` is
 positive on both sides and the zero set closes behind the border within `(c + 1) t0` of the
 data; the reconstruction functions remove the faces far from the samples (see
