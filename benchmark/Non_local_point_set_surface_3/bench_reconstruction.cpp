@@ -6,7 +6,8 @@
 //   bench_reconstruction N [shape=bumpy_sphere|mesh:PATH] [sigma=0.5]
 //                          [model=nlpss|apss|poisson|nlpss_poisson|apss_poisson] [mesher=sm|m3]
 //                          [eval=exact|interpolated] [radius=4] [distance=0.15] [error=distance/5] [evals=2000] [mesh=0|1]
-//                          [out=FILE.off]
+//                          [density=1] [trim=0.5] [out=FILE.off]
+// density: the sampling density ratio across the shape; trim: NLPSS::parameters::trim_factor.
 // model=poisson: CGAL's poisson_surface_reconstruction_delaunay on the raw points, its defaults;
 // nlpss_poisson, apss_poisson: the same on the points filtered by NLPSS (the filtering
 // defaults) or by APSS at its cross-validated scale (positions and normals).
@@ -88,12 +89,14 @@ int run(const Surface& surface, double build_s, const Ground_truth& gt, double d
   const bool ok = CGAL::point_set_surface_reconstruction_delaunay(
       f, mesh, CGAL::NLPSS::parameters::facet_radius(std::stod(kv["radius"])).facet_distance(std::stod(kv["distance"]))
                    .error_bound(kv.count("error") ? std::stod(kv["error"]) : std::stod(kv["distance"]) / 5)
+                   .trim_factor(kv.count("trim") ? std::stod(kv["trim"]) : 0.5)
                    .mesher(mesher).report(&rep));
   if (!ok) { std::fprintf(stderr, "meshing failed: %s\n", rep.message.c_str()); return 1; }
   std::printf("%s mesher %s vertices %zu faces %zu closed %d evaluations %zu mesh_s %.2f normals_s %.2f "
-              "evals_per_s_meshing %.1f\n",
+              "evals_per_s_meshing %.1f removed %zu border %zu spacing %.6g trim_distance %.6g\n",
               label, kv["mesher"].c_str(), rep.number_of_vertices, rep.number_of_faces, int(rep.closed),
-              rep.evaluations, rep.mesh_seconds, rep.normal_seconds, double(rep.evaluations) / rep.mesh_seconds);
+              rep.evaluations, rep.mesh_seconds, rep.normal_seconds, double(rep.evaluations) / rep.mesh_seconds,
+              rep.removed_faces, rep.border_faces, rep.spacing, rep.trim_distance);
   print_mesh_errors(mesh, gt, diag, label);
   if (kv.count("out")) CGAL::IO::write_polygon_mesh(kv["out"], mesh, CGAL::parameters::stream_precision(17));
   return 0;
@@ -103,7 +106,7 @@ int main(int argc, char** argv)
 {
   if (argc < 2) {
     std::fprintf(stderr, "usage: %s N [shape=bumpy_sphere] [sigma=0.5] [model=nlpss|apss|poisson] [mesher=sm|m3] "
-                         "[eval=exact|interpolated] [radius=4] [distance=0.15] [error=distance/5] [evals=2000] [mesh=0|1] [out=FILE.off]\n", argv[0]);
+                         "[eval=exact|interpolated] [radius=4] [distance=0.15] [error=distance/5] [evals=2000] [mesh=0|1] [density=1] [trim=0.5] [out=FILE.off]\n", argv[0]);
     return 2;
   }
   std::map<std::string, std::string> kv{{"shape", "bumpy_sphere"}, {"sigma", "0.5"}, {"model", "nlpss"},
@@ -127,7 +130,8 @@ int main(int argc, char** argv)
   }
   const double diag = bbox_diagonal(shape);
   const Ground_truth gt(shape);
-  const Point_list pts = sample(shape, N, std::stod(kv["sigma"]) / 100 * diag, 1);
+  const Point_list pts = sample(shape, N, std::stod(kv["sigma"]) / 100 * diag, 1, Normals::estimated,
+                                kv.count("density") ? std::stod(kv["density"]) : 1.0);
   const auto samples = std::make_shared<const CGAL::PSS_sample_set_3>(pts, np());
   char label[128];
   std::snprintf(label, sizeof label, "%s N %zu sigma %s model %s eval %s", kv["shape"].c_str(), N,

@@ -6,6 +6,7 @@
 #include <CGAL/Non_local_point_set_surface_3.h>
 #include <CGAL/Point_set_surface_implicit_function_3.h>
 #include <CGAL/NLPSS/internal/mesher_compatibility.h>
+#include <CGAL/NLPSS/internal/Open_surface_border.h>
 #include <CGAL/NLPSS/named_parameters.h>
 #include <CGAL/NLPSS/internal/parallel_for.h>
 
@@ -60,6 +61,9 @@ struct Reconstruction_report
   /// \var number_of_faces
   /// The number of faces of the output.
 
+  /// Faces cut or removed along the border of the data (open surfaces, see
+  /// `point_set_surface_reconstruction_delaunay()`, step 3).
+  std::size_t border_faces = 0;
   /// Faces removed by the open-surface rule (centroid farther than `trim_distance` from every sample).
   std::size_t removed_faces = 0;
   /// Whether the output has no border.
@@ -113,7 +117,8 @@ CGAL_NLPSS_RECONSTRUCTION_NP(facet_radius)
 CGAL_NLPSS_RECONSTRUCTION_NP(facet_distance)
 /// Absolute bisection tolerance of the oracle, in average spacings (default facet_distance / 5).
 CGAL_NLPSS_RECONSTRUCTION_NP(error_bound)
-/// kappa of the open-surface rule: faces farther than max(kappa t0, 2 s) from every sample are removed (default 0.5; 0 disables).
+/// kappa of the open-surface rules: faces farther than D = max(kappa t0, 2 s) from every sample are removed, and the
+/// surface is cut where the samples within max(D, 4 s) lie on one side (default 0.5; 0 disables both).
 CGAL_NLPSS_RECONSTRUCTION_NP(trim_factor)
 /// c of `Point_set_surface_implicit_function_3` (default 2).
 CGAL_NLPSS_RECONSTRUCTION_NP(data_radius_factor)
@@ -383,6 +388,18 @@ bool mesh_implicit_function(const Function& f, PolygonMesh& out, const NP& np, d
       rep.message = "every facet was farther than the trim distance from the data";
       return false;
     }
+    // The border of the data: the clip along b = 0 (see Open_surface_border.h).
+    const double R = (std::max)(rep.trim_distance, 4 * s);
+    const PSS_sample_set_3& S = f.samples();
+    rep.border_faces = clip_at_border(tmp, [&](const Vector3& x, const Vector3& n) {
+      thread_local std::vector<Neighbor> nb;
+      return border_value(S, R, x, n, nb);
+    });
+    tmp.collect_garbage();
+    if (faces(tmp).empty()) {
+      rep.message = "every facet was off the data";
+      return false;
+    }
   }
 
   // Orientation: faces along the gradient (outward), by a vote over up to 64 faces.
@@ -448,6 +465,9 @@ bool mesh_implicit_function(const Function& f, PolygonMesh& out, const NP& np, d
   if (rep.removed_faces > 0)
     rep.message = std::to_string(rep.removed_faces) + " faces farther than " + std::to_string(rep.trim_distance) +
                   " from every sample removed (open surface)";
+  if (rep.border_faces > 0)
+    rep.message += std::string(rep.message.empty() ? "" : "; ") + std::to_string(rep.border_faces) +
+                   " faces cut or removed along the border of the data";
   return true;
 }
 
@@ -478,9 +498,14 @@ Steps:
    - Mesh_3: `Labeled_mesh_domain_3::create_implicit_mesh_domain` on the bounding box of
      `bounding_sphere()`, facet criteria only, no perturbation or exudation, the parallel
      triangulation when TBB is available (the function is then called from all threads);
-3. open surfaces: remove every face whose centroid is farther than
-   `D = max(kappa t0, 2 s)` from every sample (`kappa = trim_factor`, 0.5 by default;
-   `s` the average spacing), and report the number of removed faces;
+3. open surfaces, where the zero set continues past the data until the far field closes it:
+   remove every face whose centroid is farther than `D = max(kappa t0, 2 s)` from every
+   sample (`kappa = trim_factor`, 0.5 by default; `s` the average spacing), then cut the
+   surface along the border of the data, `b(x) = 0` with
+   `b(x) = |mean tangential offset of the samples within R| / R - 4 / (3 pi)`,
+   `R = max(D, 4 s)`, linear along the edges: positive where the samples lie on one side of
+   x more than at a straight border (the centroid of a half-disc). Holes narrower than about
+   `0.6 R` are not one-sided enough and stay closed. Both counts are reported;
 4. orient the faces along the gradient of f (outward), by a vote over 64 faces;
 5. compute the vertex normals from the gradient of f; they are written into the
    `vertex_normal_map` named parameter if given, else, for `CGAL::Surface_mesh`, into a new

@@ -272,6 +272,7 @@ TEST(Reconstruction, SphereSurfaceMesherApssSurfaceMesh)
   expect_closed_manifold(mesh, 2);
   EXPECT_TRUE(rep.closed);
   EXPECT_EQ(rep.removed_faces, 0u);
+  EXPECT_EQ(rep.border_faces, 0u);
   EXPECT_LE(e.hausdorff, 0.01);
   EXPECT_LE(e.rms, 0.003);
   // Vertex normals: a "v:normal" map, unit, close to the true normals.
@@ -483,10 +484,25 @@ TEST(Reconstruction, OpenHemisphereIsTrimmed)
                 100 * worst_gt / in.diag);
     EXPECT_GT(lowest, -rep.trim_distance);
     EXPECT_LT(worst_gt, 0.01 * in.diag);
-    // Border present: a border cycle exists near the equator.
+    // Border present, at the border of the data (the equator; the samples are selected by
+    // their noisy z > 0): the surface is cut there, not continued.
     std::size_t border = 0;
-    for (auto h : halfedges(mesh)) border += CGAL::is_border(h, mesh) ? 1 : 0;
+    double zmin = 1, zmax = -1;
+    for (auto h : halfedges(mesh)) {
+      if (!CGAL::is_border(h, mesh)) continue;
+      ++border;
+      zmin = (std::min)(zmin, mesh.point(target(h, mesh)).z());
+      zmax = (std::max)(zmax, mesh.point(target(h, mesh)).z());
+    }
+    std::printf("  border: %zu edges, z in [%.2f, %.2f] s, %zu faces cut or removed there\n", border,
+                zmin / rep.spacing, zmax / rep.spacing, rep.border_faces);
     EXPECT_GT(border, 10u);
+    EXPECT_GT(rep.border_faces, 0u);
+    // Measured: z in [-0.63, 1.40] s (Surface_mesher), [-0.55, 1.28] s (Mesh_3); the faces
+    // of the continuation reached -2 s before the cut (all faces within 2.5 s of a sample).
+    EXPECT_GT(zmin, -1.5 * rep.spacing);
+    EXPECT_LT(zmax, 3 * rep.spacing);
+    EXPECT_GT(lowest, -rep.spacing);
   }
 }
 
