@@ -5,7 +5,7 @@
 // of nlpss_surface_reconstruction_delaunay, on noisy samples of a ground-truth shape.
 //   bench_reconstruction N [shape=bumpy_sphere|mesh:PATH] [sigma=0.5]
 //                          [model=nlpss|apss|poisson|nlpss_poisson|apss_poisson] [mesher=sm|m3]
-//                          [eval=exact|interpolated] [radius=4] [distance=0.15] [error=distance/5] [evals=2000] [mesh=0|1]
+//                          [eval=exact|interpolated] [radius=4] [distance=0.12] [error=distance/5] [evals=2000] [mesh=0|1]
 //                          [density=1] [trim=0.5] [out=FILE.off]
 // density: the sampling density ratio across the shape; trim: NLPSS::parameters::trim_factor.
 // model=poisson: CGAL's poisson_surface_reconstruction_delaunay on the raw points, its defaults;
@@ -106,11 +106,11 @@ int main(int argc, char** argv)
 {
   if (argc < 2) {
     std::fprintf(stderr, "usage: %s N [shape=bumpy_sphere] [sigma=0.5] [model=nlpss|apss|poisson] [mesher=sm|m3] "
-                         "[eval=exact|interpolated] [radius=4] [distance=0.15] [error=distance/5] [evals=2000] [mesh=0|1] [density=1] [trim=0.5] [out=FILE.off]\n", argv[0]);
+                         "[eval=exact|interpolated] [radius=4] [distance=0.12] [error=distance/5] [evals=2000] [mesh=0|1] [density=1] [trim=0.5] [out=FILE.off]\n", argv[0]);
     return 2;
   }
   std::map<std::string, std::string> kv{{"shape", "bumpy_sphere"}, {"sigma", "0.5"}, {"model", "nlpss"},
-                                        {"mesher", "sm"}, {"radius", "4"}, {"distance", "0.15"}, {"evals", "2000"}, {"mesh", "1"}, {"eval", "default"}};
+                                        {"mesher", "sm"}, {"radius", "4"}, {"distance", "0.12"}, {"evals", "2000"}, {"mesh", "1"}, {"eval", "default"}};
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
     const auto e = a.find('=');

@@ -53,8 +53,8 @@ struct Reconstruction_options
 std::string reconstruct_mesh(const Any_surface& surface, Mesh& mesh, const Reconstruction_options& o, Progress& progress);
 
 /// CGAL's Poisson reconstruction of oriented (filtered) points: as its example, the average
-/// spacing over 6 neighbours and its criteria, but for the facet distance, that of `nlpss
-/// reconstruct` (0.15 spacings instead of 0.375: at CGAL's default the mesh of NLPSS-filtered
+/// spacing over 6 neighbours and its criteria, but for the facet distance (0.15 spacings
+/// instead of 0.375: at CGAL's default the mesh of NLPSS-filtered
 /// samples of a noisy sphere was coarse, its faces 2.5 times as far from the truth as at 0.15;
 /// Poisson meshes noisy points finer, as the noise refines its facets). Throws Interrupted or
 /// Runtime_error; returns a one-line summary. `seed` seeds the mesher's initial points.

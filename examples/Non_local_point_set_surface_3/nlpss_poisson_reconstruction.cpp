@@ -31,8 +31,7 @@ const CGAL::First_of_pair_property_map<Pwn> point_map;
 const CGAL::Second_of_pair_property_map<Pwn> normal_map;
 
 // CGAL's Poisson reconstruction as in its example (the spacing over 6 neighbours, its angle and
-// radius criteria), with the facet distance of nlpss_surface_reconstruction_delaunay (0.15
-// spacings instead of 0.375: filtered points are smooth, and at CGAL's default their mesh is
+// radius criteria), with a facet distance of 0.15 spacings (instead of 0.375: filtered points are smooth, and at CGAL's default their mesh is
 // coarse, its faces 2.5 times as far from the true sphere below as at 0.15). Its initial
 // points come from CGAL's default random generator, seeded here: the mesh is reproducible.
 bool poisson(const std::vector<Pwn>& points, Mesh& mesh)

@@ -113,7 +113,7 @@ namespace parameters {
 CGAL_NLPSS_RECONSTRUCTION_NP(facet_angle)
 /// Upper bound of the surface Delaunay ball radius, in average spacings (default 4).
 CGAL_NLPSS_RECONSTRUCTION_NP(facet_radius)
-/// Upper bound of the facet-centre to surface distance, in average spacings (default 0.15).
+/// Upper bound of the facet-centre to surface distance, in average spacings (default 0.12).
 CGAL_NLPSS_RECONSTRUCTION_NP(facet_distance)
 /// Absolute bisection tolerance of the oracle, in average spacings (default facet_distance / 5).
 CGAL_NLPSS_RECONSTRUCTION_NP(error_bound)
@@ -219,11 +219,13 @@ struct Criteria_values
     using CGAL::parameters::get_parameter;
     angle = choose_parameter(get_parameter(np, CGAL::internal_np::nlpss_facet_angle), 25.0);
     radius = choose_parameter(get_parameter(np, CGAL::internal_np::nlpss_facet_radius), 4.0);
-    // Distance 0.15 s: at 0.2 s the faces of the interpolated NLPSS (50k, sigma 0.5 %) were
-    // 1.10 x the filtered samples' RMS to the truth on the dimpled sphere and the ridged
-    // torus, 1.05-1.07 x at 0.15 s. The tolerance far below the noise of the zero set:
-    // 0.03 s against 0.01 s took 15 % fewer oracle calls at the same face RMS.
-    distance = choose_parameter(get_parameter(np, CGAL::internal_np::nlpss_facet_distance), 0.15);
+    // Distance 0.12 s: at 0.15 s the faces of the interpolated NLPSS (50k, sigma 0.5 %, Mesh_3)
+    // were 1.06-1.15 x the filtered samples' RMS to the truth on the five closed shapes of the
+    // benchmark, 1.05-1.09 x at 0.12 s (1.2-1.6 x the vertices, 1.05-1.4 x the meshing time);
+    // the filter had become more accurate than the mesh (at 0.2 s, 1.10 x when the filter was
+    // less accurate). The tolerance far below the noise of the zero set: distance / 5 against
+    // / 20 took 15 % fewer oracle calls at the same face RMS.
+    distance = choose_parameter(get_parameter(np, CGAL::internal_np::nlpss_facet_distance), 0.12);
     error = choose_parameter(get_parameter(np, CGAL::internal_np::nlpss_error_bound), distance / 5);
     trim_factor = choose_parameter(get_parameter(np, CGAL::internal_np::nlpss_trim_factor), 0.5);
     data_radius_factor = choose_parameter(get_parameter(np, CGAL::internal_np::nlpss_data_radius_factor), 2.0);
@@ -524,7 +526,7 @@ Either way the function returns false and the report says `cancelled`.
 
 \cgalNamedParamsBegin
  the parameters of `NLPSS::parameters` (facet_angle 25, facet_radius 4 s, facet_distance
- 0.15 s, error_bound facet_distance/5 s, trim_factor 0.5, data_radius_factor 2, mesher,
+ 0.12 s, error_bound facet_distance/5 s, trim_factor 0.5, data_radius_factor 2, mesher,
  topology `manifold_with_boundary`, report), and CGAL's `callback`, `random_seed` (seeds
  `CGAL::get_default_random()` used by Surface_mesher's seed search; Mesh_3 is seeded by its
  domain), `vertex_normal_map`.
