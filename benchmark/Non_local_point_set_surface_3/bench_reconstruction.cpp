@@ -6,8 +6,11 @@
 //   bench_reconstruction N [shape=bumpy_sphere|mesh:PATH] [sigma=0.5]
 //                          [model=nlpss|apss|poisson|nlpss_poisson|apss_poisson] [mesher=sm|m3]
 //                          [eval=exact|interpolated] [radius=4] [distance=0.12] [error=distance/5] [evals=2000] [mesh=0|1]
-//                          [density=1] [trim=0.5] [out=FILE.off]
+//                          [density=1] [trim=0.5] [reference=defaults] [t0=15] [out=FILE.off]
 // density: the sampling density ratio across the shape; trim: NLPSS::parameters::trim_factor.
+// model=nlpss: `Parameters::for_meshing()`, as `nlpss reconstruct` (t0, in spacings, overrides
+// its t0); reference=defaults also prints the RMS of the samples filtered with the filtering
+// defaults (`nlpss smooth`).
 // model=poisson: CGAL's poisson_surface_reconstruction_delaunay on the raw points, its defaults;
 // nlpss_poisson, apss_poisson: the same on the points filtered by NLPSS (the filtering
 // defaults) or by APSS at its cross-validated scale (positions and normals).
@@ -59,9 +62,25 @@ void measure_evaluations(const Function& f, std::size_t count, const char* label
   std::printf("%s evals_per_s_1thread %.1f evals_per_s_all %.1f\n", label, one, all);
 }
 
+// The edges of the true surface that bound one face only (the holes and borders of a scan).
+std::vector<K::Segment_3> border_edges(const Mesh& m)
+{
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> uses;
+  for (const auto& f : m.faces)
+    for (int k = 0; k < 3; ++k) ++uses[std::minmax(f[k], f[(k + 1) % 3])];
+  std::vector<K::Segment_3> border;
+  for (const auto& [e, n] : uses)
+    if (n == 1) border.emplace_back(m.vertices[e.first], m.vertices[e.second]);
+  return border;
+}
+
 // RMS distance to the truth, in % of the diagonal, of the vertices and of 50 000 points
-// sampled on the faces (uniformly by area, fixed seed).
-void print_mesh_errors(const CGAL::Surface_mesh<Point>& mesh, const Ground_truth& gt, double diag, const char* label)
+// sampled on the faces (uniformly by area, fixed seed). Where the truth has holes or borders,
+// also over the points whose closest true point is not on a border (face_rms_covered_pc,
+// with the fraction of the points it keeps): the error where the truth has a surface, apart
+// from what the mesh adds over its holes.
+void print_mesh_errors(const CGAL::Surface_mesh<Point>& mesh, const Ground_truth& gt, double diag,
+                       const std::vector<K::Segment_3>& border, const char* label)
 {
   double s2 = 0;
   for (auto v : vertices(mesh)) s2 += std::pow(gt.distance(mesh.point(v)), 2);
@@ -69,15 +88,27 @@ void print_mesh_errors(const CGAL::Surface_mesh<Point>& mesh, const Ground_truth
   CGAL::Polygon_mesh_processing::sample_triangle_mesh(
       mesh, std::back_inserter(on_faces),
       CGAL::parameters::number_of_points_on_faces(50000).do_sample_vertices(false).do_sample_edges(false).random_seed(1));
-  double f2 = 0;
-  for (const Point& p : on_faces) f2 += std::pow(gt.distance(p), 2);
+  double f2 = 0, c2 = 0;
+  std::size_t covered = 0;
+  for (const Point& p : on_faces) {
+    const double d2 = std::pow(gt.distance(p), 2);
+    f2 += d2;
+    if (border.empty()) continue;
+    const Point q = gt.closest_point(p);
+    double b2 = HUGE_VAL;
+    for (const auto& e : border) b2 = (std::min)(b2, CGAL::squared_distance(q, e));
+    if (b2 > 1e-12 * diag * diag) { c2 += d2; ++covered; }
+  }
   std::printf("%s vertex_rms_pc %.4f face_rms_pc %.4f\n", label, 100 * std::sqrt(s2 / double(mesh.number_of_vertices())) / diag,
               100 * std::sqrt(f2 / double(on_faces.size())) / diag);
+  if (!border.empty())
+    std::printf("%s face_rms_covered_pc %.4f covered_fraction %.4f\n", label,
+                100 * std::sqrt(c2 / double((std::max<std::size_t>)(covered, 1))) / diag, double(covered) / double(on_faces.size()));
 }
 
 template <class Surface>
 int run(const Surface& surface, double build_s, const Ground_truth& gt, double diag,
-        std::map<std::string, std::string>& kv, const char* label)
+        const std::vector<K::Segment_3>& border, std::map<std::string, std::string>& kv, const char* label)
 {
   const auto f = CGAL::make_point_set_surface_implicit_function_3(surface);
   std::printf("%s build_s %.2f\n", label, build_s);
@@ -97,7 +128,7 @@ int run(const Surface& surface, double build_s, const Ground_truth& gt, double d
               label, kv["mesher"].c_str(), rep.number_of_vertices, rep.number_of_faces, int(rep.closed),
               rep.evaluations, rep.mesh_seconds, rep.normal_seconds, double(rep.evaluations) / rep.mesh_seconds,
               rep.removed_faces, rep.border_faces, rep.spacing, rep.trim_distance);
-  print_mesh_errors(mesh, gt, diag, label);
+  print_mesh_errors(mesh, gt, diag, border, label);
   if (kv.count("out")) CGAL::IO::write_polygon_mesh(kv["out"], mesh, CGAL::parameters::stream_precision(17));
   return 0;
 }
@@ -106,7 +137,7 @@ int main(int argc, char** argv)
 {
   if (argc < 2) {
     std::fprintf(stderr, "usage: %s N [shape=bumpy_sphere] [sigma=0.5] [model=nlpss|apss|poisson] [mesher=sm|m3] "
-                         "[eval=exact|interpolated] [radius=4] [distance=0.12] [error=distance/5] [evals=2000] [mesh=0|1] [density=1] [trim=0.5] [out=FILE.off]\n", argv[0]);
+                         "[eval=exact|interpolated] [radius=4] [distance=0.12] [error=distance/5] [evals=2000] [mesh=0|1] [density=1] [trim=0.5] [reference=defaults] [t0=15] [out=FILE.off]\n", argv[0]);
     return 2;
   }
   std::map<std::string, std::string> kv{{"shape", "bumpy_sphere"}, {"sigma", "0.5"}, {"model", "nlpss"},
@@ -130,6 +161,7 @@ int main(int argc, char** argv)
   }
   const double diag = bbox_diagonal(shape);
   const Ground_truth gt(shape);
+  const std::vector<K::Segment_3> border = border_edges(shape);
   const Point_list pts = sample(shape, N, std::stod(kv["sigma"]) / 100 * diag, 1, Normals::estimated,
                                 kv.count("density") ? std::stod(kv["density"]) : 1.0);
   const auto samples = std::make_shared<const CGAL::PSS_sample_set_3>(pts, np());
@@ -169,24 +201,32 @@ int main(int argc, char** argv)
       }
       std::printf("%s vertices %zu faces %zu total_s %.2f\n", label, std::size_t(mesh.number_of_vertices()),
                   std::size_t(mesh.number_of_faces()), since(t));
-      print_mesh_errors(mesh, gt, diag, label);
+      print_mesh_errors(mesh, gt, diag, border, label);
       if (kv.count("out")) CGAL::IO::write_polygon_mesh(kv["out"], mesh, CGAL::parameters::stream_precision(17));
       return 0;
     }
     if (kv["model"] == "apss")  // at the NLPSS default coarse scale t0
-      return run(CGAL::APSS_surface_3<K>(samples, CGAL::NLPSS::Parameters().t0), 0.0, gt, diag, kv, label);
-    CGAL::NLPSS::Parameters prm;
+      return run(CGAL::APSS_surface_3<K>(samples, CGAL::NLPSS::Parameters().t0), 0.0, gt, diag, border, kv, label);
+    // As `nlpss reconstruct`: the meshing defaults (t0 = 15 s, interpolated evaluation).
+    CGAL::NLPSS::Parameters prm = CGAL::NLPSS::Parameters::for_meshing();
     if (kv["eval"] == "interpolated") prm.evaluation = CGAL::NLPSS::Evaluation::interpolated;
     else if (kv["eval"] == "exact") prm.evaluation = CGAL::NLPSS::Evaluation::exact;
+    if (kv.count("t0")) prm.t0 = CGAL::NLPSS::Length::spacings(std::stod(kv["t0"]));
     const CGAL::Non_local_point_set_surface_3<K> nl(samples, prm);
     const double build_s = since(t);
-    double r2 = 0;
-    for (std::size_t i = 0; i < samples->size(); ++i) {
-      const CGAL::NLPSS::Vector3 q = nl.project_sample(i).point;
-      r2 += std::pow(gt.distance(Point(q.x(), q.y(), q.z())), 2);
-    }
-    std::printf("%s filtered_rms_pc %.4f\n", label, 100 * std::sqrt(r2 / double(samples->size())) / diag);
-    return run(nl, build_s, gt, diag, kv, label);
+    const auto filtered_rms_pc = [&](const CGAL::Non_local_point_set_surface_3<K>& f) {
+      double r2 = 0;
+      for (std::size_t i = 0; i < samples->size(); ++i) {
+        const CGAL::NLPSS::Vector3 q = f.project_sample(i).point;
+        r2 += std::pow(gt.distance(Point(q.x(), q.y(), q.z())), 2);
+      }
+      return 100 * std::sqrt(r2 / double(samples->size())) / diag;
+    };
+    std::printf("%s filtered_rms_pc %.4f\n", label, filtered_rms_pc(nl));
+    if (kv["reference"] == "defaults")  // the filter of `nlpss smooth` (t0 = 22 s), for the mesh's ratio to it
+      std::printf("%s filtered_default_rms_pc %.4f\n", label,
+                  filtered_rms_pc(CGAL::Non_local_point_set_surface_3<K>(samples, CGAL::NLPSS::Parameters())));
+    return run(nl, build_s, gt, diag, border, kv, label);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

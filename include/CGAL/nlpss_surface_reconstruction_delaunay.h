@@ -86,7 +86,7 @@ struct Reconstruction_report
   /// \var distance_bound
   /// The facet-centre to surface distance bound, absolute.
   /// \var error_bound
-  /// The bisection tolerance of the oracle, absolute.
+  /// The tolerance of the surface intersections, absolute.
 
   /// Seconds spent building the surface (`nlpss_surface_reconstruction_delaunay()` only).
   double build_seconds = 0, mesh_seconds = 0, normal_seconds = 0;
@@ -115,7 +115,7 @@ CGAL_NLPSS_RECONSTRUCTION_NP(facet_angle)
 CGAL_NLPSS_RECONSTRUCTION_NP(facet_radius)
 /// Upper bound of the facet-centre to surface distance, in average spacings (default 0.12).
 CGAL_NLPSS_RECONSTRUCTION_NP(facet_distance)
-/// Absolute bisection tolerance of the oracle, in average spacings (default facet_distance / 5).
+/// Tolerance of the surface intersections along the Voronoi edges, in average spacings (default facet_distance / 5).
 CGAL_NLPSS_RECONSTRUCTION_NP(error_bound)
 /// kappa of the open-surface rules: faces farther than D = max(kappa t0, 2 s) from every sample are removed, and the
 /// surface is cut where the samples within max(D, 4 s) lie on one side (default 0.5; 0 disables both).
@@ -272,14 +272,15 @@ bool mesh_implicit_function(const Function& f, PolygonMesh& out, const NP& np, d
   rep.trim_distance = cv.trim_factor > 0 ? (std::max)(cv.trim_factor * f.t0(), 2 * s) : 0;
 
   // Oracle with progress: expected calls from the area (about 1.2 s^2 per sample) and the
-  // radius bound (about 170 calls per vertex for Surface_mesher, 300 for Mesh_3, measured).
+  // radius bound (about 70 calls per vertex for Surface_mesher, 110 for Mesh_3, measured with
+  // the intersections from values; 170 and 300 with CGAL's bisection).
   auto progress = std::make_shared<Oracle_progress>();
   progress->begin = progress_begin;
   progress->end = progress_begin + 0.9 * (1 - progress_begin);
   const double area = 1.2 * s * s * double(f.samples().size());
   const double r = (std::min)(rep.radius_bound, 6 * rep.distance_bound);
   const double expected_vertices = (std::max)(100.0, area / (1.0 * r * r));
-  progress->expected_calls = expected_vertices * (cv.mesher == Mesher::mesh_3 ? 300.0 : 170.0);
+  progress->expected_calls = expected_vertices * (cv.mesher == Mesher::mesh_3 ? 110.0 : 70.0);
   f.reset_number_of_evaluations();
   Oracle_function<Function> oracle{f, progress};
 
@@ -496,10 +497,14 @@ Steps:
 2. mesh with the chosen mesher (`NLPSS::parameters::mesher`):
    - Surface_mesher: `Implicit_surface_3` on a sphere centred at `get_inner_point()`
      enclosing `bounding_sphere()`, `Surface_mesh_default_criteria_3(angle, radius * s,
-     distance * s)`, bisection tolerance `error_bound * s`, 20 initial points;
+     distance * s)`, intersection tolerance `error_bound * s`, 20 initial points;
    - Mesh_3: `Labeled_mesh_domain_3::create_implicit_mesh_domain` on the bounding box of
      `bounding_sphere()`, facet criteria only, no perturbation or exudation, the parallel
      triangulation when TBB is available (the function is then called from all threads);
+   - both find where a Voronoi edge crosses the surface from the values of f (regula falsi
+     with a bisection safeguard, to the tolerance of CGAL's bisection on the sign of f), with
+     the values at the edge's ends cached: about a third of the evaluations of CGAL's own
+     oracles (see `NLPSS/internal/Implicit_surface_mesh_domain_3.h`);
 3. open surfaces, where the zero set continues past the data until the far field closes it:
    remove every face whose centroid is farther than `D = max(kappa t0, 2 s)` from every
    sample (`kappa = trim_factor`, 0.5 by default; `s` the average spacing), then cut the

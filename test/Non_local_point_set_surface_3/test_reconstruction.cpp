@@ -506,6 +506,92 @@ TEST(Reconstruction, OpenHemisphereIsTrimmed)
   }
 }
 
+// Mesh_3's domain finds where a Voronoi edge crosses f = 0 from the values of f (see
+// Implicit_surface_mesh_domain_3.h): the point must be as close to the zero as CGAL's
+// bisection on the sign guarantees (half the error bound along the segment), in far fewer
+// evaluations on a smooth f, and in no more than bisection's on a step.
+TEST(Mesh3Domain, IntersectionsWithinTheErrorBoundFromFewValues)
+{
+  using Domain = CGAL::NLPSS::internal::Mesh_3_types<CGAL::Epick, CGAL::Sequential_tag>::Domain;
+  using EK = CGAL::Epick;
+  using P3 = EK::Point_3;
+  const auto radius = [](const P3& p) { return std::sqrt((p - CGAL::ORIGIN).squared_length()); };
+  const double relative_error = 1e-4;
+  const CGAL::Bbox_3 box(-1, -1, -1, 1, 1, 1);
+  const double tol = relative_error * std::sqrt(3.0);  // relative to half the box diagonal
+  std::size_t calls = 0;
+  const auto check = [&](const std::function<double(const P3&)>& f, const char* name,
+                         const std::function<double(const P3&, const P3&)>& zero_along, double max_calls,
+                         double segment_length) {
+    std::function<double(const P3&)> counted = [&](const P3& p) { ++calls; return f(p); };
+    const Domain d = CGAL::NLPSS::internal::make_implicit_mesh_domain<Domain>(counted, box, relative_error,
+                                                                               std::vector<EK::Segment_3>());
+    CGAL::Random rng(7);
+    std::size_t crossing = 0, calls_in_intersections = 0;
+    double worst = 0;
+    for (int k = 0; k < 2000; ++k) {
+      // Long segments across the box, or short ones near the sphere (as Mesh_3's Voronoi edges).
+      const auto random_point = [&] { return P3(rng.get_double(-1, 1), rng.get_double(-1, 1), rng.get_double(-1, 1)); };
+      P3 a = random_point(), b = random_point();
+      if (segment_length < 1) {
+        const EK::Vector_3 u = (a - CGAL::ORIGIN) / radius(a);
+        a = CGAL::ORIGIN + (0.5 + rng.get_double(-segment_length, segment_length)) * u;
+        b = a + segment_length * (b - CGAL::ORIGIN);
+      }
+      const EK::Segment_3 seg(a, b);
+      const bool crosses = (f(a) < 0) != (f(b) < 0);
+      calls = 0;
+      const auto patch = d.do_intersect_surface_object()(seg);
+      EXPECT_EQ(bool(patch), crosses) << name;
+      EXPECT_EQ(calls, 2u) << name;
+      const auto x = d.construct_intersection_object()(seg);
+      if (!crosses) {
+        EXPECT_EQ(std::get<2>(x), 0) << name << ": an intersection on a segment that does not cross";
+        continue;
+      }
+      ++crossing;
+      calls_in_intersections += calls - 2;  // the ends come from the cache
+      ASSERT_EQ(std::get<2>(x), 2) << name;
+      const double t = std::sqrt(CGAL::squared_distance(a, std::get<0>(x)));
+      worst = (std::max)(worst, std::abs(t - zero_along(a, b)));
+      // The same point from the other end (Surface_mesher does not orient the segments).
+      const auto y = d.construct_intersection_object()(EK::Segment_3(b, a));
+      EXPECT_EQ(std::get<0>(x), std::get<0>(y)) << name;
+    }
+    const double mean_calls = double(calls_in_intersections) / double(crossing);
+    std::printf("%s: %zu crossings, %.2f evaluations each, worst error %.3g (bound %.3g)\n", name, crossing,
+                mean_calls, worst, 0.5 * tol);
+    EXPECT_GT(crossing, 200u) << name;
+    EXPECT_LE(worst, 0.5 * tol * (1 + 1e-9)) << name;
+    EXPECT_LE(mean_calls, max_calls) << name;
+  };
+  // The sphere of radius 0.5: the first zero from a (a unique one if a or b is inside).
+  const auto sphere_zero = [](const P3& a, const P3& b) {
+    const EK::Vector_3 u = (b - a) / std::sqrt(CGAL::squared_distance(a, b));
+    const EK::Vector_3 pa = a - CGAL::ORIGIN;
+    const double B = pa * u, C = pa * pa - 0.25;
+    const double r = std::sqrt(B * B - C);
+    return C < 0 ? -B + r : -B - r;  // from inside: the exit; from outside: the entry
+  };
+  // Bisection to this tolerance takes log2(|b - a| / tol): about 13 evaluations on the long
+  // segments, 8 on the short ones.
+  const auto sphere_f = [&](const P3& p) { return radius(p) - 0.5; };
+  check(sphere_f, "sphere, segments across the box", sphere_zero, 7, 2);
+  check(sphere_f, "sphere, segments of 0.05 near it", sphere_zero, 3.5, 0.05);
+  check([](const P3& p) { return p.x() < 0.2 ? -1.0 : 1.0; }, "step at x = 0.2",
+        [](const P3& a, const P3& b) {
+          return (0.2 - a.x()) / (b.x() - a.x()) * std::sqrt(CGAL::squared_distance(a, b));
+        },
+        3 * 14, 2);
+  // A ray from inside the sphere: clipped to the box, then the same search.
+  std::function<double(const P3&)> sphere = [&](const P3& p) { return radius(p) - 0.5; };
+  const Domain d = CGAL::NLPSS::internal::make_implicit_mesh_domain<Domain>(sphere, box, relative_error, std::vector<EK::Segment_3>());
+  const EK::Ray_3 ray(P3(0.1, 0, 0), EK::Vector_3(1, 2, 3));
+  ASSERT_TRUE(d.do_intersect_surface_object()(ray));
+  const auto x = d.construct_intersection_object()(ray);
+  EXPECT_NEAR(radius(std::get<0>(x)), 0.5, tol);
+}
+
 // A real shape with thin parts (CGAL's elephant), 20 000 samples at sigma 0.5 %: the two sides
 // of a thin part interpenetrate and f changes sign inside it, a small closed component near
 // the bounding box centre. Mesh_3's initial points (segments from the centre) all ended on

@@ -335,6 +335,7 @@ public:
     m_tree.accelerate_distance_queries();
   }
   double distance(const Point& p) const { return std::sqrt(m_tree.squared_distance(p)); }
+  Point closest_point(const Point& p) const { return m_tree.closest_point(p); }
   Vector normal_at(const Point& p) const
   {
     const auto pp = m_tree.closest_point_and_primitive(p);

@@ -47,7 +47,7 @@
 #  include <CGAL/IO/facets_in_complex_2_to_triangle_mesh.h>
 #endif
 
-#include <CGAL/Labeled_mesh_domain_3.h>
+#include <CGAL/NLPSS/internal/Implicit_surface_mesh_domain_3.h>
 #include <CGAL/Mesh_triangulation_3.h>
 #include <CGAL/Mesh_complex_3_in_triangulation_3.h>
 #include <CGAL/Mesh_criteria_3.h>
@@ -120,10 +120,62 @@ template <class K>
 using Surface_mesher_triangulation_3 =
     typename Surface_mesher::Surface_mesh_default_triangulation_3_generator<K>::Type;
 
+/// Implicit_surface_3's oracle, with the intersections found as by the Mesh_3 domain (see
+/// Implicit_surface_mesh_domain_3.h): from the values of f (`zero_between()`, to the same
+/// tolerance as CGAL's bisection on the sign), the ends' values through `Recent_values`.
+template <class GT, class Surface>
+class Surface_mesher_oracle_3 : public CGAL::Surface_mesher::Implicit_surface_oracle_3<GT, Surface>
+{
+  using Point_3 = typename GT::Point_3;
+  using Clip = typename CGAL::Surface_mesher::Sphere_oracle_3<GT>::Intersect_3;
+  static_assert(!CGAL::has_set_on_surface<Point_3>::value, "points that carry their surface are not supported");
+
+public:
+  class Intersect_3
+  {
+    const Surface_mesher_oracle_3& o;
+
+  public:
+    explicit Intersect_3(const Surface_mesher_oracle_3& oracle) : o(oracle) {}
+    CGAL::Object operator()(const Surface& surface, const typename GT::Segment_3& s) const
+    {
+      Point_3 a = s.source(), b = s.target();
+      if ((o.value(surface, a) < 0) == (o.value(surface, b) < 0)) return CGAL::Object();
+      if (!clip().clip_segment(surface.bounding_sphere(), a, b)) return CGAL::Object();
+      return on(surface, a, b);
+    }
+    CGAL::Object operator()(const Surface& surface, const typename GT::Ray_3& r) const
+    {
+      Point_3 a, b;
+      return clip().clip_ray(surface.bounding_sphere(), r, a, b) ? on(surface, a, b) : CGAL::Object();
+    }
+    CGAL::Object operator()(const Surface& surface, const typename GT::Line_3& l) const
+    {
+      Point_3 a, b;
+      return clip().clip_line(surface.bounding_sphere(), l, a, b) ? on(surface, a, b) : CGAL::Object();
+    }
+
+  private:
+    static Clip clip() { return CGAL::Surface_mesher::Sphere_oracle_3<GT>().intersect_3_object(); }
+    CGAL::Object on(const Surface& surface, const Point_3& a, const Point_3& b) const
+    {
+      const double fa = o.value(surface, a), fb = o.value(surface, b);
+      if ((fa < 0) == (fb < 0)) return CGAL::Object();
+      const double tol = std::sqrt(CGAL::to_double(surface.squared_error_bound()));
+      return CGAL::make_object(zero_on_segment(a, b, fa, fb, tol, [&](const Point_3& p) { return o.value(surface, p); }));
+    }
+  };
+  Intersect_3 intersect_3_object() const { return Intersect_3(*this); }
+
+private:
+  double value(const Surface& surface, const Point_3& p) const { return m_recent(surface, p); }
+  Recent_values m_recent;
+};
+
 /*
   Meshes the zero level of `f` inside `sphere` with Surface_mesher into `c2t3`.
-  `absolute_error` is the bisection tolerance (Implicit_surface_3 takes it relative to the
-  sphere radius); no facet whose surface Delaunay ball is smaller than `min_radius` is refined.
+  `absolute_error` is the tolerance of the intersections (Implicit_surface_3 takes it relative
+  to the sphere radius); no facet whose surface Delaunay ball is smaller than `min_radius` is refined.
   Returns the number of vertices of the triangulation.
 */
 template <class C2T3, class Function, class Sphere>
@@ -140,13 +192,14 @@ std::size_t surface_mesher_make_mesh(C2T3& c2t3, const Function& f, const Sphere
   std::function<FT(Point)> fn = [f](const Point& p) { return FT(f(p)); };
   const Surface surface{fn, typename GT::Sphere_3(sphere.center(), sphere.squared_radius()), FT(absolute_error / R)};
   const Surface_mesher_criteria_3<Tr> criteria{FT(angle), FT(radius), FT(distance), min_radius};
+  const Surface_mesher_oracle_3<GT, Surface> oracle;
   switch (topology) {
   case Mesh_topology::manifold:
-    CGAL::make_surface_mesh(c2t3, surface, criteria, CGAL::Manifold_tag(), initial_points); break;
+    CGAL::make_surface_mesh(c2t3, surface, oracle, criteria, CGAL::Manifold_tag(), initial_points); break;
   case Mesh_topology::manifold_with_boundary:
-    CGAL::make_surface_mesh(c2t3, surface, criteria, CGAL::Manifold_with_boundary_tag(), initial_points); break;
+    CGAL::make_surface_mesh(c2t3, surface, oracle, criteria, CGAL::Manifold_with_boundary_tag(), initial_points); break;
   case Mesh_topology::non_manifold:
-    CGAL::make_surface_mesh(c2t3, surface, criteria, CGAL::Non_manifold_tag(), initial_points); break;
+    CGAL::make_surface_mesh(c2t3, surface, oracle, criteria, CGAL::Non_manifold_tag(), initial_points); break;
   }
   return c2t3.triangulation().number_of_vertices();
 }
@@ -159,38 +212,6 @@ void surface_mesher_output(const C2T3& c2t3, TriangleMesh& mesh)
 #endif // CGAL_NLPSS_HAS_SURFACE_MESHER
 
 // ---- Mesh_3 -----------------------------------------------------------------------------
-
-/// An implicit Mesh_3 domain whose initial points are found on given segments (across the
-/// data, along the samples' normals) before Mesh_3's own random ones: Mesh_3 refines only the
-/// components it was seeded on, and its segments from the bounding box centre can all end on
-/// a small component near the centre (a thin part of a noisy scan).
-template <class K>
-class Seeded_mesh_domain_3 : public CGAL::Labeled_mesh_domain_3<K>
-{
-public:
-  using Base = CGAL::Labeled_mesh_domain_3<K>;
-  Seeded_mesh_domain_3(const Base& base, std::vector<typename K::Segment_3> seeds)
-    : Base(base), m_seeds(std::move(seeds)) {}
-
-  struct Construct_initial_points
-  {
-    const Seeded_mesh_domain_3& d;
-    template <class OutputIterator>
-    OutputIterator operator()(OutputIterator pts, const int n = 12) const
-    {
-      for (const auto& seg : d.m_seeds) {
-        const auto patch = d.do_intersect_surface_object()(seg);
-        if (!patch) continue;
-        *pts++ = std::make_pair(std::get<0>(d.construct_intersection_object()(seg)), d.index_from_surface_patch_index(*patch));
-      }
-      return typename Base::Construct_initial_points(d)(pts, n);
-    }
-  };
-  Construct_initial_points construct_initial_points_object() const { return Construct_initial_points{*this}; }
-
-private:
-  std::vector<typename K::Segment_3> m_seeds;
-};
 
 /// Mesh_3's facet criteria, with no refinement of facets whose surface Delaunay ball is
 /// smaller than a minimal radius (see `surface_delaunay_ball_below()`).
@@ -218,7 +239,7 @@ public:
 template <class K, class ConcurrencyTag>
 struct Mesh_3_types
 {
-  using Domain = Seeded_mesh_domain_3<K>;
+  using Domain = Implicit_surface_mesh_domain_3<K>;
 #ifdef CGAL_LINKED_WITH_TBB
   using Tag = ConcurrencyTag;
 #else
@@ -238,9 +259,9 @@ Domain make_implicit_mesh_domain(const Function& f, const BoundingObject& bounds
   namespace p = CGAL::parameters;
   using Base = typename Domain::Base;
 #if CGAL_NLPSS_MESH_3_NAMED_PARAMETERS
-  return Domain(Base::create_implicit_mesh_domain(f, bounds, p::relative_error_bound(relative_error)), std::move(seeds));
+  return Domain(Base::create_implicit_mesh_domain(f, bounds, p::relative_error_bound(relative_error)), f, std::move(seeds));
 #else
-  return Domain(Base::create_implicit_mesh_domain(f, bounds, p::relative_error_bound = relative_error), std::move(seeds));
+  return Domain(Base::create_implicit_mesh_domain(f, bounds, p::relative_error_bound = relative_error), f, std::move(seeds));
 #endif
 }
 
