@@ -28,6 +28,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <thread>
 
 using namespace nlpss_test;
@@ -590,6 +591,36 @@ TEST(Mesh3Domain, IntersectionsWithinTheErrorBoundFromFewValues)
   ASSERT_TRUE(d.do_intersect_surface_object()(ray));
   const auto x = d.construct_intersection_object()(ray);
   EXPECT_NEAR(radius(std::get<0>(x)), 0.5, tol);
+  // Where f is NaN (a model that cannot fit there) it counts as outside, as in CGAL's
+  // labelling; the secant through a NaN value falls back to bisection, and the zero found is
+  // still the sphere's, in fewer evaluations than bisection's 13 (measured: 6.3).
+  check([&](const P3& p) { return radius(p) > 0.8 ? std::numeric_limits<double>::quiet_NaN() : radius(p) - 0.5; },
+        "sphere, NaN beyond 0.8", sphere_zero, 10, 2);
+}
+
+// A zero of f at an end of a segment: 0 is outside (not < 0), so a segment from a zero to the
+// inside crosses, and the intersection is that end, from either direction.
+TEST(Mesh3Domain, ZeroAtAnEndIsTheIntersection)
+{
+  using Domain = CGAL::NLPSS::internal::Mesh_3_types<CGAL::Epick, CGAL::Sequential_tag>::Domain;
+  using P3 = CGAL::Epick::Point_3;
+  const double relative_error = 1e-4, tol = relative_error * std::sqrt(3.0);
+  std::function<double(const P3&)> plane = [](const P3& p) { return p.x() - 0.25; };
+  const Domain d = CGAL::NLPSS::internal::make_implicit_mesh_domain<Domain>(plane, CGAL::Bbox_3(-1, -1, -1, 1, 1, 1),
+                                                                             relative_error, std::vector<CGAL::Epick::Segment_3>());
+  CGAL::Random rng(3);
+  for (int k = 0; k < 100; ++k) {
+    const P3 a(0.25, rng.get_double(-1, 1), rng.get_double(-1, 1));
+    const P3 b(rng.get_double(-1, 0.2), rng.get_double(-1, 1), rng.get_double(-1, 1));
+    for (const auto& seg : {CGAL::Epick::Segment_3(a, b), CGAL::Epick::Segment_3(b, a)}) {
+      ASSERT_TRUE(d.do_intersect_surface_object()(seg));
+      const auto x = d.construct_intersection_object()(seg);
+      ASSERT_EQ(std::get<2>(x), 2);
+      EXPECT_LE(std::sqrt(CGAL::squared_distance(std::get<0>(x), a)), 0.5 * tol);
+    }
+    // Both ends on the zero set: neither is inside, no crossing.
+    EXPECT_FALSE(d.do_intersect_surface_object()(CGAL::Epick::Segment_3(a, P3(0.25, 0, 0))));
+  }
 }
 
 // A real shape with thin parts (CGAL's elephant), 20 000 samples at sigma 0.5 %: the two sides
