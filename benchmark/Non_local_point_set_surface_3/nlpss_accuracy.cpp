@@ -295,7 +295,8 @@ static int run(int argc, char** argv)
       p[i] = {Point(r.point.x(), r.point.y(), r.point.z()), Vector(r.normal.x(), r.normal.y(), r.normal.z())};
     });
     const double sum = seconds_since(t_built), total = seconds_since(t_start);
-    std::printf("# %s: t1 %.3g s over %zu of %zu, h %.4g, sample noise %.4g, patch noise %.4g, build %.2fs, sum %.2fs, %.1f projections/s\n", name,
+    std::printf("# %s: S_t0 over %zu (cells of %.3g s), t1 %.3g s over %zu of %zu, h %.4g, sample noise %.4g, patch noise %.4g, build %.2fs, sum %.2fs, %.1f projections/s\n", name,
+                nl.coarse_surface().samples().size(), nl.coarse_cell_side() / samples->average_spacing(),
                 nl.t1() / samples->average_spacing(), nl.fine_surface().samples().size(), N, nl.h(), nl.estimated_sample_noise(), nl.estimated_patch_noise(), build, sum, N / total);
     {
       const auto& sel = nl.fallback_scale_selection();

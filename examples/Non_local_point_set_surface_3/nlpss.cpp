@@ -208,6 +208,16 @@ int run(const Options& o, Point_set& ps, bool had_normals)
                                fmt(op.fallback_scale_selection().prediction_rms) + " (the fallback's cross-validated prediction error), in [" +
                                fmt(CGAL::NLPSS::Parameters::automatic_t1_minimum) + " s, t0 / 2]")
               << ")\n"
+              << "coarse cells:       "
+              << (op.coarse_cell_side() > 0
+                      ? fmt(op.coarse_cell_side()) + " (" + fmt(op.coarse_cell_side() / s) + " s, " +
+                            (prm.coarse_cell ? std::string("given")
+                                             : op.coarse_cell_side() > prm.t0.resolve(s) / CGAL::NLPSS::Parameters::default_coarse_cells_per_t0
+                                                   ? std::string("twice the noise, more than t0 / 7.5")
+                                                   : std::string("t0 / 7.5")) +
+                            "; S_t0 over " + std::to_string(op.coarse_surface().samples().size()) + " representatives)"
+                      : std::string("none (S_t0 over the samples)"))
+              << "\n"
               << "patch size l:       " << fmt(op.patch_size()) << " (" << fmt(op.patch_size() / s) << " s)\n"
               << "patch resolution n: " << op.patch_resolution() << " (" << (2 * op.patch_resolution() + 1) << "x"
               << (2 * op.patch_resolution() + 1) << " values)\n"

@@ -64,9 +64,9 @@ alpha M counts the fallback's samples as perfectly similar patches (the paper's
 alpha Z_t w_t); t_f is chosen by cross-validation (`NLPSS::Scale_selection`), so that a clean
 input keeps the detail that the local model at a small scale keeps, and a noisy one gets the
 local model at its best scale where nothing is similar. Like S_t0, the fallback fits cell
-representatives of the samples (cubes of t_f / 7.5, or in the proportion `coarse_cell` / t0)
-where a cell is at least a spacing and at most twice the noise (the fallback's cross-validated
-prediction error; clean input keeps the samples).
+representatives of the samples (cubes in the proportion of S_t0's cells to t0, at most twice
+the noise, the fallback's cross-validated prediction error) where a cell is at least a spacing
+(clean input keeps the samples).
 
 The descriptor and the spatial kernel are taken at x* = Pi^t0(x), so Pi_NL(x) is a
 single step and idempotent (moving along n^t0 does not change x*). How the sums run over the
@@ -128,6 +128,10 @@ public:
   const LocalModel& coarse_surface() const { return m->coarse; }
   /// The fine surface S_t1 of the patch values.
   const LocalModel& fine_surface() const { return m->fine; }
+  /// The side of the cells S_t0 is fitted over (absolute; see `Parameters::coarse_cell`): by
+  /// default the larger of t0 / 7.5 and twice the noise estimate; 0 if S_t0 is fitted over the
+  /// samples themselves.
+  double coarse_cell_side() const { return m->cell_of.empty() ? 0.0 : m->coarse_cell_side; }
   /// The coarse scale t0 (absolute).
   double t0() const { return m->coarse.scale(); }
   /// The fine scale t1 (absolute).
@@ -323,6 +327,7 @@ private:
     // The same for S_t1 over cell representatives (see fine_over_cells()).
     std::vector<std::uint32_t> fine_cell_of;
     std::vector<Vector3> fine_cell_normal_sum;
+    double coarse_cell_side;  // the side of S_t0's cells (see widen_coarse_cells())
     LocalModel coarse, fine, fallback;
     NLPSS::internal::Patch_descriptor<LocalModel> patches;
     NLPSS::Scale_selection fallback_selection;
@@ -359,22 +364,26 @@ private:
     {
       return p.patch_size ? p.patch_size->resolve(fine.samples().average_spacing()) : coarse.scale() / 3;
     }
-    // The side of the cells of a fit at `scale` (S_t0 at t0, the fallback at t_f): `coarse_cell`
-    // in proportion (it is given for t0), by default scale / 7.5.
-    static double cell_side(const NLPSS::Parameters& p, double spacing, double scale)
+    // The side of S_t0's cells before the noise is known: `coarse_cell`, by default t0 / 7.5.
+    static double initial_coarse_cell(const NLPSS::Parameters& p, double spacing)
     {
-      if (!p.coarse_cell) return scale / NLPSS::Parameters::default_coarse_cells_per_t0;
-      return p.coarse_cell->resolve(spacing) * (scale / p.t0.resolve(spacing));
+      const double t0 = p.t0.resolve(spacing);
+      return p.coarse_cell ? p.coarse_cell->resolve(spacing) : t0 / NLPSS::Parameters::default_coarse_cells_per_t0;
     }
-    // The samples S_t0 is fitted to: the cell representatives, or the samples themselves if the
-    // cells are 0 or too few representatives remain.
+    // The side of the cells of a fit at `scale`: S_t0's in proportion to the scale (the
+    // fallback's), or S_t0's before widen_coarse_cells() (S_t1's).
+    double cell_side(double scale) const { return coarse_cell_side * (scale / coarse.scale()); }
+    double initial_cell_side(double scale) const
+    {
+      return initial_coarse_cell(prm, work->average_spacing()) * (scale / coarse.scale());
+    }
+    // The samples S_t0 is fitted to: the representatives of cells of side `cell`, or the samples
+    // themselves if the cells are 0 or too few representatives remain.
     static std::shared_ptr<const PSS_sample_set_3> coarse_samples(const std::shared_ptr<const PSS_sample_set_3>& s,
-                                                                  const NLPSS::Parameters& p,
+                                                                  double cell,
                                                                   std::vector<std::uint32_t>& cell_of,
                                                                   std::vector<Vector3>& normal_sums)
     {
-      const double sp = s->average_spacing();
-      const double cell = cell_side(p, sp, p.t0.resolve(sp));
       if (!(cell > 0)) return s;
       try {
         auto r = PSS_sample_set_3::cell_representatives(*s, cell, &cell_of, &normal_sums);
@@ -414,7 +423,8 @@ private:
     State(std::shared_ptr<const PSS_sample_set_3> s, const NLPSS::Parameters& p)
       : samples(std::move(s)), prm(p), work(PSS_sample_set_3::spatially_ordered(*checked(samples, p))),
         internal(inverse(samples->spatial_order())),
-        coarse(coarse_samples(work, p, cell_of, cell_normal_sum), NLPSS::Length::absolute(p.t0.resolve(work->average_spacing()))),
+        coarse_cell_side(initial_coarse_cell(p, work->average_spacing())),
+        coarse(coarse_samples(work, coarse_cell_side, cell_of, cell_normal_sum), NLPSS::Length::absolute(p.t0.resolve(work->average_spacing()))),
         fine(work, p.t1 ? *p.t1 : NLPSS::Length::spacings(NLPSS::Parameters::automatic_t1_minimum)), fallback(fine),
         patches(coarse, fine, p, patch_side(p, fine, coarse))
     {
@@ -481,6 +491,8 @@ private:
       const PSS_sample_set_3& S = *work;  // in spatial order: the loops run in it
       // The fallback's scale and the noise first: the automatic t1 follows the noise.
       select_fallback();
+      widen_coarse_cells();
+      fallback_over_cells();
       if (!prm.t1)
         fine = fine.at_scale(NLPSS::Length::absolute(
             NLPSS::Parameters::automatic_t1(fallback_selection.prediction_rms, S.average_spacing(), coarse.scale())));
@@ -653,8 +665,16 @@ private:
       fallback_selection.pilot_scale = coarse.scale();
       const double tf = fallback_selection.scale;
       fallback = fine.at_scale(NLPSS::Length::absolute(tf));
-      // Over cell representatives in the proportion of S_t0's cells to t0, where a cell is at
-      // least a spacing and at most twice the noise: the blend projects every sample whose
+      fallback.set_projection_tolerance(projection_tolerance * fallback.scale());
+    }
+
+    // The fallback over cell representatives (after widen_coarse_cells(): in proportion to S_t0's).
+    void fallback_over_cells()
+    {
+      const PSS_sample_set_3& S = *work;
+      const double tf = fallback.scale();
+      // Over cell representatives in the proportion of S_t0's cells to t0, at most twice the
+      // noise, where a cell is at least a spacing: the blend projects every sample whose
       // confidence is below 1 onto the fallback, and at the largest candidate scale (22.6 s)
       // its fits ran over thousands of samples (blob, 413k samples: the blend 18.6 -> 8.7 s,
       // RMS -0.09 %). The mean of a cell lies about c^2 / (12 R) inside a surface of radius R
@@ -664,8 +684,8 @@ private:
       // the fallback smooths noise; about 0 on clean input, which keeps the samples: exact on a
       // sphere). (sigma_sample, the residual to S_t1, is 2.4-6 times smaller than the noise.)
       const double sp = S.average_spacing();
-      const double cell = cell_side(prm, sp, tf);
-      if (!cell_of.empty() && cell >= sp && cell <= 2 * fallback_selection.prediction_rms) {
+      const double cell = (std::min)(cell_side(tf), 2 * fallback_selection.prediction_rms);
+      if (!cell_of.empty() && cell >= sp) {
         try {
           auto reps = PSS_sample_set_3::cell_representatives(S, cell);
           if (reps->size() >= 64) fallback = fine.over(reps, tf);
@@ -673,6 +693,34 @@ private:
         }
       }
       fallback.set_projection_tolerance(projection_tolerance * fallback.scale());
+    }
+
+    // S_t0's cells at least twice the noise, unless `coarse_cell` is given: smaller cubes cut
+    // the noise band across the surface into layers, and the fits ran over as many times more
+    // representatives, each the mean of fewer samples. At 413k samples at sigma 0.5 % (sigma
+    // 3.7 noise-free spacings, t0 / 7.5 = 1.1 sigma at t0 = 15 s) S_t0's representatives were
+    // 0.48 times the samples (0.20 at 2 sigma) and the construction took 48.0 s (38.9 s, RMS
+    // -0.4 %; on five shapes 1.19-1.40x as fast; doc/benchmarks.md, twenty-first run). The mean of a cell of side c lies about
+    // c^2 / (12 R) inside a surface of radius R: sigma^2 / (3 R) at 2 sigma, which the
+    // displacements make up for. The noise is the fallback's cross-validated prediction error,
+    // whose footprints were on S_t0 over the first cells. The fallback's cells follow
+    // (cell_side()), S_t1's do not: its residuals are the noise estimate that h is calibrated
+    // on, and over cells of twice the side h grew by 10 % (413k: the spheres -1.3 to -2.2 %,
+    // the ridged torus +2.3 %): h is for the data to decide (the automatic-scale issue), not
+    // for the cells.
+    void widen_coarse_cells()
+    {
+      const double c = 2 * fallback_selection.prediction_rms;
+      if (prm.coarse_cell || cell_of.empty() || !(c > coarse_cell_side)) return;
+      std::vector<std::uint32_t> co;
+      std::vector<Vector3> sums;
+      auto reps = coarse_samples(work, c, co, sums);
+      if (co.empty()) return;
+      coarse = coarse.over(reps, coarse.scale());
+      coarse.set_projection_tolerance(projection_tolerance * coarse.scale());
+      cell_of.swap(co);
+      cell_normal_sum.swap(sums);
+      coarse_cell_side = c;
     }
 
     // S_t1 over cell representatives of twice the side of S_t0's in proportion to the scale
@@ -688,7 +736,7 @@ private:
     {
       const PSS_sample_set_3& S = *work;
       const double sp = S.average_spacing(), t1 = fine.scale();
-      const double cell = fine_cell_factor * cell_side(prm, sp, t1);
+      const double cell = fine_cell_factor * initial_cell_side(t1);
       if (cell_of.empty() || !(cell >= 0.5 * sp)) return;
       try {
         auto reps = PSS_sample_set_3::cell_representatives(S, cell, &fine_cell_of, &fine_cell_normal_sum);

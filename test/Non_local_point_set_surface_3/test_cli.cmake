@@ -113,7 +113,7 @@ run(out_not_ply 2 REGEX "must be a .ply" NO_OUTPUT o.xyz ARGS smooth small.ply o
 run(out_is_input 2 REGEX "is the input file" ARGS smooth small.ply small.ply --force)
 
 # ---- every subcommand ---------------------------------------------------------------------
-run(info 0 REGEX "samples: +600.*average spacing s.*h: .*noise estimate" ARGS info small.ply)
+run(info 0 REGEX "samples: +600.*average spacing s.*coarse cells: +([0-9.e-]+ \\([0-9.]+ s, [a-z0-9 ./,]+. S_t0 over [0-9]+ representatives\\)|none \\(S_t0 over the samples\\)).*h: .*noise estimate" ARGS info small.ply)
 run(info_local 0 REGEX "samples: +600" ARGS info small.ply --local --operator rimls)
 run(info_local_scale 0 REGEX "t: +[0-9.e-]+ \\([0-9.]+ s, cross-validated\\).*footprints on the surface at [0-9.]+ s.*t = +2 s: .*t = +32 s: " ARGS info small.ply --local)
 run(info_local_given 0 REGEX "t: +[0-9.e-]+ \\(5 s, given\\)" ARGS info small.ply --local --t0 5x)

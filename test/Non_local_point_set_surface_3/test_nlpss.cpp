@@ -600,6 +600,37 @@ TEST(NLPSS, CoarseSurfaceOverCellRepresentatives)
   EXPECT_THROW(NLPSS(samples, bad), CGAL::NLPSS::Invalid_parameter);
 }
 
+// S_t0's cells are at least twice the noise where t0 / 7.5 is less (here t0 = 6 s at sigma
+// 0.5 %: t0 / 7.5 = 0.8 s, the noise about 0.5 s), with fewer representatives and no loss; a
+// given cell side is kept, and clean input keeps t0 / 7.5.
+TEST(NLPSS, CoarseCellsAtLeastTwiceTheNoise)
+{
+  const Mesh mesh = make_shape("dimpled_sphere");
+  const Ground_truth gt(mesh);
+  const Point_list pts = sample(mesh, 10000, 0.005 * bbox_diagonal(mesh), 11);
+  const auto samples = make_samples(pts);
+  const double s = samples->average_spacing();
+  Parameters automatic, given;
+  automatic.t0 = given.t0 = Length::spacings(6);
+  given.coarse_cell = Length::spacings(0.8);
+  const NLPSS a(samples, automatic), g(samples, given);
+  const double noise = a.fallback_scale_selection().prediction_rms;
+  EXPECT_GT(2 * noise, 0.8 * s);
+  EXPECT_DOUBLE_EQ(a.coarse_cell_side(), 2 * noise);
+  EXPECT_DOUBLE_EQ(g.coarse_cell_side(), 0.8 * s);
+  EXPECT_LT(a.coarse_surface().samples().size(), g.coarse_surface().samples().size());
+  const double ra = gt.errors(as_points(pts, filtered(a))).rms, rg = gt.errors(as_points(pts, filtered(g))).rms;
+  std::printf("cells of %.3g s: %zu representatives, RMS %.5g; of 0.8 s: %zu, RMS %.5g (%+.2f %%)\n", a.coarse_cell_side() / s,
+              a.coarse_surface().samples().size(), ra, g.coarse_surface().samples().size(), rg, 100 * (ra / rg - 1));
+  EXPECT_LT(ra, 1.02 * rg);
+  Parameters none = automatic;
+  none.coarse_cell = Length::spacings(0);
+  EXPECT_EQ(NLPSS(samples, none).coarse_cell_side(), 0.0);
+  const auto clean = make_samples(sample(mesh, 10000, 0.0, 11));
+  const NLPSS c(clean, automatic);
+  EXPECT_DOUBLE_EQ(c.coarse_cell_side(), 6 * clean->average_spacing() / 7.5);
+}
+
 // Leaving sample i out of a fit over cell representatives (its cell downdated) is the fit over
 // the representatives of the samples without i.
 TEST(NLPSS, CellDowndateIsTheFitWithoutTheSample)

@@ -108,7 +108,10 @@ struct Parameters
   /// instead of thousands. Unset (the default): t0 / 7.5, `default_coarse_cells_per_t0`
   /// (measured at 50k samples, sigma 0.5 %, on eight shapes: RMS to the truth within 0.4 % of
   /// S_t0 over the samples; at 413k on the dimpled sphere +0.9 % and the coarse stage 2.2x as
-  /// fast; cells of t0 / 4 cost +1.6 % on the blob at 50k and +4 % at 413k). 0: S_t0 over the
+  /// fast; cells of t0 / 4 cost +1.6 % on the blob at 50k and +4 % at 413k), or twice the
+  /// noise where that is larger (the fallback's cross-validated prediction error: smaller
+  /// cubes cut the noise band into layers, and the fits ran over more representatives without
+  /// averaging more; see `Non_local_point_set_surface_3::coarse_cell_side()`). 0: S_t0 over the
   /// samples themselves. The cubes are axis-aligned: a rotated copy of the samples gets a
   /// result equal to the rotated result only statistically (with 0, to rounding).
   std::optional<Length> coarse_cell;
