@@ -264,8 +264,7 @@ public:
   /// The projection of p (see `project(const Vector3&)`).
   Point_3 project(const Point_3& p) const { const Vector3 q = project(to_vector3(p)).point; return Point_3(q.x(), q.y(), q.z()); }
   /// p in double precision.
-  static Vector3 to_vector3(const Point_3& p)
-  { return Vector3(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())); }
+  static Vector3 to_vector3(const Point_3& p) { return NLPSS::to_vector3(p); }
 
 private:
   // f_NL(x) by eq. (11) at x: a coarse projection, a patch and a non-local sum.
@@ -661,7 +660,8 @@ private:
         qb[a] = c.point;
         qn[a] = c.normal;
       });
-      fallback_selection = NLPSS::internal::select_scale<ConcurrencyTag>(fine, candidates, queries, qb, qn, normals);
+      fallback_selection = NLPSS::internal::select_scale<ConcurrencyTag>(fine, candidates, queries, qb, qn, normals,
+                                                                          normals.without_each<ConcurrencyTag>(queries));
       fallback_selection.pilot_scale = coarse.scale();
       const double tf = fallback_selection.scale;
       fallback = fine.at_scale(NLPSS::Length::absolute(tf));

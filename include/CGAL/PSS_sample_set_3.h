@@ -31,6 +31,12 @@ namespace CGAL {
 
 namespace NLPSS {
 using Vector3 = Eigen::Vector3d;
+/// A point of any CGAL kernel (or anything with `x()`, `y()`, `z()`) in double precision.
+template <class Point>
+Vector3 to_vector3(const Point& p)
+{
+  return Vector3(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
+}
 /// One neighbour found by a search: sample index and squared distance.
 struct Neighbor
 {

@@ -246,8 +246,7 @@ public:
   void reset_number_of_evaluations() const { m->evaluations.store(0, std::memory_order_relaxed); }
 
   /// Conversion of a point to double precision.
-  static Vector3 to_vector3(const Point& p)
-  { return Vector3(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())); }
+  static Vector3 to_vector3(const Point& p) { return NLPSS::to_vector3(p); }
   /// Conversion of a double precision vector to a point.
   static Point to_point(const Vector3& v) { return Point(FT(v.x()), FT(v.y()), FT(v.z())); }
 
@@ -291,12 +290,15 @@ private:
       return d <= c * t0 ? NEAR_DATA : (d >= (c + 1) * t0 ? FAR_FIELD : BLEND);
     }
 
-    double far_field(const Vector3& x) const
+    double far_field(const Vector3& x) const { return far_field(x, std::sqrt(data().nearest(x).second)); }
+    // d: the distance from x to the nearest representative (value() has it already).
+    double far_field(const Vector3& x, double d) const
     {
       // Each representative stands for mass x (area per sample) of the surface; about 1.2 s^2
       // per sample (measured on the benchmark's shapes, see nlpss_surface_reconstruction_delaunay.h).
       // Inside a closed surface w is about 1 and stays above 1/2 unless the areas are
       // underestimated by half.
+      if (!std::isfinite(d)) return x.allFinite() ? std::numeric_limits<double>::infinity() : std::numeric_limits<double>::quiet_NaN();
       const PSS_sample_set_3& D = data();
       const double s = samples().average_spacing();
       const double area_per_mass = 1.2 * s * s / (4 * 3.14159265358979323846);
@@ -307,8 +309,6 @@ private:
         if (r2 > 0) w += D.mass(j) * r.dot(D.normal(j)) / (r2 * std::sqrt(r2));
       }
       w *= area_per_mass;
-      const double d = std::sqrt(D.nearest(x).second);
-      if (!std::isfinite(d)) return x.allFinite() ? std::numeric_limits<double>::infinity() : std::numeric_limits<double>::quiet_NaN();
       return (1 - 2 * w) * d;
     }
 
@@ -320,10 +320,14 @@ private:
       double f = 0;
       if (l < 1) {
         const double fs = surface.evaluate(x).value;
-        f = std::isfinite(fs) ? fs : far_field(x);
-        if (l > 0) f = (1 - l) * f + l * far_field(x);
+        f = fs;
+        if (!std::isfinite(fs) || l > 0) {
+          const double g = far_field(x, d);
+          if (!std::isfinite(fs)) f = g;
+          if (l > 0) f = (1 - l) * f + l * g;
+        }
       } else {
-        f = far_field(x);
+        f = far_field(x, d);
       }
       return (std::max)(f, d - closing);
     }

@@ -379,7 +379,7 @@ bool mesh_implicit_function(const Function& f, PolygonMesh& out, const NP& np, d
       Vector3 c = Vector3::Zero();
       for (auto v : vertices_around_face(halfedge(fc, tmp), tmp)) {
         const Point& p = tmp.point(v);
-        c += Vector3(p.x(), p.y(), p.z());
+        c += NLPSS::to_vector3(p);
       }
       c /= 3;
       if (f.distance_to_data(c) > rep.trim_distance) far.push_back(fc);
@@ -432,7 +432,7 @@ bool mesh_implicit_function(const Function& f, PolygonMesh& out, const NP& np, d
   std::vector<Vector3> normals(vs.size());
   parallel_for<CGAL::Parallel_if_available_tag>(vs.size(), [&](std::size_t i) {
     const Point& p = tmp.point(vs[i]);
-    normals[i] = f.unit_normal(Vector3(p.x(), p.y(), p.z()));
+    normals[i] = f.unit_normal(NLPSS::to_vector3(p));
   });
   rep.normal_seconds = since(t_normals);
 

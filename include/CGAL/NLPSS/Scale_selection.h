@@ -89,6 +89,18 @@ public:
 
   const std::vector<Vector3>& normals() const { return m_normals; }
 
+  // The normals' changes without each of `queries` (one list per query, by without()):
+  // computed once for all the selections over the same queries.
+  using Overrides = std::vector<std::pair<std::uint32_t, Vector3>>;
+  template <class ConcurrencyTag>
+  std::vector<Overrides> without_each(const std::vector<std::size_t>& queries, const Callback& callback = Callback()) const
+  {
+    std::vector<Overrides> r(queries.size());
+    if (!parallel_for<ConcurrencyTag>(queries.size(), [&](std::size_t a) { without(queries[a], r[a]); }, callback))
+      throw Operation_cancelled();
+    return r;
+  }
+
   // The samples whose neighbourhood contains sample i, with their normals estimated without it.
   void without(std::size_t i, std::vector<std::pair<std::uint32_t, Vector3>>& out) const
   {
@@ -137,6 +149,7 @@ template <class ConcurrencyTag, class LocalModel>
 Scale_selection select_scale(const LocalModel& model, const std::vector<double>& candidates,
                              const std::vector<std::size_t>& queries, const std::vector<Vector3>& base,
                              const std::vector<Vector3>& base_n, const Independent_normals& normals,
+                             const std::vector<Independent_normals::Overrides>& left_out_normals,
                              const Callback& callback = Callback())
 {
   Scale_selection sel;
@@ -149,13 +162,11 @@ Scale_selection select_scale(const LocalModel& model, const std::vector<double>&
   std::vector<double> r(T * Q, 0.0);
   const bool done = parallel_for<ConcurrencyTag>(Q, [&](std::size_t a) {
     const std::size_t i = queries[a];
-    thread_local std::vector<std::pair<std::uint32_t, Vector3>> overrides;
-    normals.without(i, overrides);
     Fit_view view;
     view.set = &S;
     view.left_out = std::uint32_t(i);
     view.normals = &normals.normals();
-    view.normal_overrides = &overrides;
+    view.normal_overrides = &left_out_normals[a];
     Fit_context guard(view);
     const double height = (S.point(i) - base[a]).dot(base_n[a]);
     for (std::size_t k = 0; k < T; ++k) {
@@ -268,11 +279,12 @@ Scale_selection select_local_scale(const LocalModel& model, std::vector<double> 
     if (!(t > 0) || !std::isfinite(t)) throw Invalid_parameter("select_local_scale: candidate scales must be positive and finite");
   std::sort(candidates.begin(), candidates.end());
   const std::vector<std::size_t> q = internal::spread_samples(S, queries);
-  // Progress: the normals, then each pass's footprints and scores (a second pass is assumed;
-  // the bar jumps to the end without it).
-  const internal::Stage_callbacks stages(callback, {0.1, 0.05, 0.4, 0.05, 0.4});
+  // Progress: the normals and their changes without each query, then each pass's footprints
+  // and scores (a second pass is assumed; the bar jumps to the end without it).
+  const internal::Stage_callbacks stages(callback, {0.1, 0.1, 0.05, 0.35, 0.05, 0.35});
   internal::Independent_normals normals;
   normals.build<ConcurrencyTag>(S, 18, stages[0]);
+  const std::vector<internal::Independent_normals::Overrides> left_out = normals.without_each<ConcurrencyTag>(q, stages[1]);
   const double s = S.average_spacing();
   std::vector<Vector3> base(q.size()), base_n(q.size());
   auto select_over_pilot = [&](double pilot_scale, std::size_t stage) {
@@ -284,20 +296,20 @@ Scale_selection select_local_scale(const LocalModel& model, std::vector<double> 
       base_n[a] = ok ? c.normal : S.normal(q[a]);
     }, stages[stage]);
     if (!done) throw Operation_cancelled();
-    Scale_selection sel = internal::select_scale<ConcurrencyTag>(model, candidates, q, base, base_n, normals, stages[stage + 1]);
+    Scale_selection sel = internal::select_scale<ConcurrencyTag>(model, candidates, q, base, base_n, normals, left_out, stages[stage + 1]);
     sel.pilot_scale = pilot_scale;
     return sel;
   };
   auto finished = [&](const Scale_selection& sel) {
-    if (!stages.done(4)) throw Operation_cancelled();
+    if (!stages.done(5)) throw Operation_cancelled();
     return sel;
   };
-  const Scale_selection first = select_over_pilot(Parameters().t0.resolve(s), 1);
+  const Scale_selection first = select_over_pilot(Parameters().t0.resolve(s), 2);
   if (!first.automatic) return finished(first);
   const double pilot = (std::max)(local_scale_pilot_min * s,
                                   (std::min)(local_scale_pilot_factor * first.scale, local_scale_pilot_max * s));
   if (std::abs(std::log(pilot / first.pilot_scale)) < std::log(1.1)) return finished(first);
-  return finished(select_over_pilot(pilot, 3));
+  return finished(select_over_pilot(pilot, 4));
 }
 } // namespace NLPSS
 } // namespace CGAL

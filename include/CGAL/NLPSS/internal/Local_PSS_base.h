@@ -533,8 +533,7 @@ public:
   Point_3 project(const Point_3& p) const { return to_point(project(to_vector3(p)).point); }
   Vector_3 normal(const Point_3& p) const { const Vector3 n = evaluate(to_vector3(p)).normal; return Vector_3(n.x(), n.y(), n.z()); }
 
-  static Vector3 to_vector3(const Point_3& p)
-  { return Vector3(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())); }
+  static Vector3 to_vector3(const Point_3& p) { return NLPSS::to_vector3(p); }
   static Point_3 to_point(const Vector3& v) { return Point_3(v.x(), v.y(), v.z()); }
 
 protected:

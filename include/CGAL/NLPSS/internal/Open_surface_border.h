@@ -16,7 +16,6 @@
 #include <CGAL/Polygon_mesh_processing/compute_normal.h>
 #include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
 
-#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -65,13 +64,11 @@ std::size_t clip_at_border(CGAL::Surface_mesh<Point>& mesh, const Value& value)
   using H = typename Mesh::Halfedge_index;
   using F = typename Mesh::Face_index;
   namespace PMP = CGAL::Polygon_mesh_processing;
-  auto to_v3 = [](const Point& p) { return Vector3(p.x(), p.y(), p.z()); };
-
   const std::vector<V> vs(vertices(mesh).begin(), vertices(mesh).end());
   auto b = mesh.template add_property_map<V, double>("v:nlpss_border", -1.0).first;
   parallel_for<CGAL::Parallel_if_available_tag>(vs.size(), [&](std::size_t k) {
     const auto nv = PMP::compute_vertex_normal(vs[k], mesh);
-    put(b, vs[k], value(to_v3(mesh.point(vs[k])), Vector3(nv.x(), nv.y(), nv.z())));
+    put(b, vs[k], value(to_vector3(mesh.point(vs[k])), to_vector3(nv)));
   });
   // Classes: out (b > 0), on the cut (b == 0: split points and inside vertices snapped to
   // a crossing within 5 % of them, which would leave a sliver), in (b < 0).
