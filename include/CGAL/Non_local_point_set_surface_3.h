@@ -328,6 +328,7 @@ private:
     std::vector<Vector3> fine_cell_normal_sum;
     double coarse_cell_side;  // the side of S_t0's cells (see widen_coarse_cells())
     LocalModel coarse, fine, fallback;
+    std::optional<LocalModel> fine_for_noise;  // S_t1 over the cells of its proportion, where fine_over_cells() widened them
     NLPSS::internal::Patch_descriptor<LocalModel> patches;
     NLPSS::Scale_selection fallback_selection;
     int P = 25;
@@ -704,10 +705,10 @@ private:
     // c^2 / (12 R) inside a surface of radius R: sigma^2 / (3 R) at 2 sigma, which the
     // displacements make up for. The noise is the fallback's cross-validated prediction error,
     // whose footprints were on S_t0 over the first cells. The fallback's cells follow
-    // (cell_side()), S_t1's do not: its residuals are the noise estimate that h is calibrated
-    // on, and over cells of twice the side h grew by 10 % (413k: the spheres -1.3 to -2.2 %,
-    // the ridged torus +2.3 %): h is for the data to decide (the automatic-scale issue), not
-    // for the cells.
+    // (cell_side()), S_t1's are widened apart (fine_over_cells()): its residuals are the noise
+    // estimate that h is calibrated on, and with h from cells of twice the side h grew by 10 %
+    // (413k: the spheres -1.3 to -2.2 %, the ridged torus +2.3 %): h is for the data to decide
+    // (the automatic-scale issue), not for the cells.
     void widen_coarse_cells()
     {
       const double c = 2 * fallback_selection.prediction_rms;
@@ -732,6 +733,16 @@ private:
     // 73.1 s side by side, RMS -0.4 %; of t1 / 2.5 0.32 times, RMS -1.2 %, not measurably
     // faster. Cells of less than half a spacing are not tried (at
     // t1 = 3 s, the default on clean input, they are 0.8 s).
+    // Where these cells are used, they are widened to 1.5 times the noise (unless `coarse_cell`
+    // is given): where t1 is capped at t0 / 2 (413k samples at t0 = 15 s: t1 = 7.5 s, 5 sigma-hat
+    // would be 9 s) cubes of t1 / 3.75 = 2 s cut a noise band of sigma-hat = 1.8 s into layers,
+    // as S_t0's did (widen_coarse_cells()). h stays calibrated on the residuals to S_t1 over
+    // the cells of its proportion (fine_for_noise): with h from the wider cells' residuals,
+    // or from those of a fit over the samples, h moved by 2-3 % and the RMS with it. Measured
+    // (doc/benchmarks.md, twenty-second run): bumpy sphere, 413k, t0 = 15 s: 198 229 -> 132 268
+    // representatives, the construction 39.6 -> 36.3 s, RMS -0.5 %; the 29 cases at 50k
+    // within -0.19 / +0.60 % (13 unchanged); at twice the noise 32.5 s, but the ridged torus
+    // +1.2 % (its crests).
     void fine_over_cells()
     {
       const PSS_sample_set_3& S = *work;
@@ -742,6 +753,18 @@ private:
         auto reps = PSS_sample_set_3::cell_representatives(S, cell, &fine_cell_of, &fine_cell_normal_sum);
         if (reps->size() >= 64 && 4 * reps->size() <= 3 * S.size()) {
           fine = fine.over(reps, t1);
+          const double wide = fine_cell_noise_factor * fallback_selection.prediction_rms;
+          if (!prm.coarse_cell && wide > cell) {
+            std::vector<std::uint32_t> co;
+            std::vector<Vector3> sums;
+            auto wide_reps = PSS_sample_set_3::cell_representatives(S, wide, &co, &sums);
+            if (wide_reps->size() >= 64) {
+              fine_for_noise.emplace(fine);
+              fine = fine.over(wide_reps, t1);
+              fine_cell_of.swap(co);
+              fine_cell_normal_sum.swap(sums);
+            }
+          }
           return;
         }
       } catch (const NLPSS::Invalid_point_set&) {
@@ -750,6 +773,7 @@ private:
       fine_cell_normal_sum.clear();
     }
     static constexpr double fine_cell_factor = 2;
+    static constexpr double fine_cell_noise_factor = 1.5;
 
     // lambda = W / (W + alpha M), M the fallback kernel's mass at c (paper section III.C).
     double confidence(double W, const Vector3& c) const
@@ -827,7 +851,7 @@ private:
       std::vector<double> res(at.size()), reduction(at.size(), -1);
       NLPSS::internal::parallel_for<ConcurrencyTag>(at.size(), [&](std::size_t k) {
         const std::size_t i = at[k];
-        res[k] = std::abs(fine.evaluate(S.point(i)).value);
+        res[k] = std::abs((fine_for_noise ? *fine_for_noise : fine).evaluate(S.point(i)).value);
         thread_local std::vector<NLPSS::Neighbor> nb;
         NLPSS::internal::samples_within(S, S.point(i), fine.scale(), nb);
         double sw = 0, sw2 = 0;

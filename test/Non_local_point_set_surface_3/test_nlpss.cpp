@@ -631,6 +631,34 @@ TEST(NLPSS, CoarseCellsAtLeastTwiceTheNoise)
   EXPECT_DOUBLE_EQ(c.coarse_cell_side(), 6 * clean->average_spacing() / 7.5);
 }
 
+// Where S_t1 is fitted over cells, they are at least 1.5 times the noise, and h stays what it
+// is over the cells of S_t1's proportion (coarse_cell given: no widening, the same S_t0).
+TEST(NLPSS, FineCellsAtLeastOneAndAHalfTimesTheNoise)
+{
+  const Mesh mesh = make_shape("dimpled_sphere");
+  const Ground_truth gt(mesh);
+  const Point_list pts = sample(mesh, 10000, 0.015 * bbox_diagonal(mesh), 13);
+  const auto samples = make_samples(pts);
+  Parameters automatic, given;
+  automatic.t0 = given.t0 = Length::spacings(30);
+  automatic.t1 = given.t1 = Length::spacings(5);
+  given.coarse_cell = Length::spacings(4);  // t0 / 7.5
+  const NLPSS a(samples, automatic), g(samples, given);
+  const double noise = a.fallback_scale_selection().prediction_rms;
+  ASSERT_LT(2 * noise, a.t0() / 7.5);  // S_t0 is not widened: the two differ in S_t1 only
+  EXPECT_DOUBLE_EQ(a.coarse_cell_side(), g.coarse_cell_side());
+  EXPECT_DOUBLE_EQ(a.t1(), g.t1());
+  ASSERT_LT(4 * g.fine_surface().samples().size(), 3 * samples->size());  // S_t1 over cells
+  ASSERT_LT(2 * a.t1() / 7.5, 1.5 * noise);                                 // which are widened
+  EXPECT_LT(a.fine_surface().samples().size(), g.fine_surface().samples().size());
+  EXPECT_DOUBLE_EQ(a.h(), g.h());
+  const double ra = gt.errors(as_points(pts, filtered(a))).rms, rg = gt.errors(as_points(pts, filtered(g))).rms;
+  std::printf("noise %.3g s; S_t1 over %zu representatives, RMS %.5g; over %zu, RMS %.5g (%+.2f %%)\n",
+              noise / samples->average_spacing(), a.fine_surface().samples().size(), ra,
+              g.fine_surface().samples().size(), rg, 100 * (ra / rg - 1));
+  EXPECT_LT(ra, 1.02 * rg);
+}
+
 // Leaving sample i out of a fit over cell representatives (its cell downdated) is the fit over
 // the representatives of the samples without i.
 TEST(NLPSS, CellDowndateIsTheFitWithoutTheSample)

@@ -111,7 +111,9 @@ struct Parameters
   /// fast; cells of t0 / 4 cost +1.6 % on the blob at 50k and +4 % at 413k), or twice the
   /// noise where that is larger (the fallback's cross-validated prediction error: smaller
   /// cubes cut the noise band into layers, and the fits ran over more representatives without
-  /// averaging more; see `Non_local_point_set_surface_3::coarse_cell_side()`). 0: S_t0 over the
+  /// averaging more; see `Non_local_point_set_surface_3::coarse_cell_side()`). S_t1, where
+  /// it is fitted over cells (cubes of twice this side in proportion to t1 / t0), gets cubes of
+  /// at least 1.5 times the noise likewise. Given, both keep their proportion. 0: S_t0 over the
   /// samples themselves. The cubes are axis-aligned: a rotated copy of the samples gets a
   /// result equal to the rotated result only statistically (with 0, to rounding).
   std::optional<Length> coarse_cell;
