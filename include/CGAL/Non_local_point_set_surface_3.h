@@ -755,14 +755,17 @@ private:
           fine = fine.over(reps, t1);
           const double wide = fine_cell_noise_factor * fallback_selection.prediction_rms;
           if (!prm.coarse_cell && wide > cell) {
-            std::vector<std::uint32_t> co;
-            std::vector<Vector3> sums;
-            auto wide_reps = PSS_sample_set_3::cell_representatives(S, wide, &co, &sums);
-            if (wide_reps->size() >= 64) {
-              fine_for_noise.emplace(fine);
-              fine = fine.over(wide_reps, t1);
-              fine_cell_of.swap(co);
-              fine_cell_normal_sum.swap(sums);
+            try {  // on failure (too few representatives) the first cells stay
+              std::vector<std::uint32_t> co;
+              std::vector<Vector3> sums;
+              auto wide_reps = PSS_sample_set_3::cell_representatives(S, wide, &co, &sums);
+              if (wide_reps->size() >= 64) {
+                fine_for_noise.emplace(fine);
+                fine = fine.over(wide_reps, t1);
+                fine_cell_of.swap(co);
+                fine_cell_normal_sum.swap(sums);
+              }
+            } catch (const NLPSS::Invalid_point_set&) {
             }
           }
           return;
