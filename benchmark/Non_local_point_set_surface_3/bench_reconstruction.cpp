@@ -5,8 +5,8 @@
 // of nlpss_surface_reconstruction_delaunay, on noisy samples of a ground-truth shape.
 //   bench_reconstruction N [shape=bumpy_sphere|mesh:PATH] [sigma=0.5]
 //                          [model=nlpss|apss|poisson|nlpss_poisson|apss_poisson] [mesher=sm|m3]
-//                          [eval=exact|interpolated] [radius=4] [distance=0.12] [error=distance/5] [evals=2000] [mesh=0|1]
-//                          [density=1] [trim=0.5] [reference=defaults] [t0=15] [out=FILE.off]
+//                          [eval=exact|interpolated] [radius=4] [distance=0.1] [error=distance/5] [evals=2000] [mesh=0|1]
+//                          [density=1] [trim=0.5] [reference=defaults] [t0=22] [out=FILE.off]
 // density: the sampling density ratio across the shape; trim: NLPSS::parameters::trim_factor.
 // model=nlpss: `Parameters::for_meshing()`, as `nlpss reconstruct` (t0, in spacings, overrides
 // its t0); reference=defaults also prints the RMS of the samples filtered with the filtering
@@ -137,11 +137,11 @@ int main(int argc, char** argv)
 {
   if (argc < 2) {
     std::fprintf(stderr, "usage: %s N [shape=bumpy_sphere] [sigma=0.5] [model=nlpss|apss|poisson] [mesher=sm|m3] "
-                         "[eval=exact|interpolated] [radius=4] [distance=0.12] [error=distance/5] [evals=2000] [mesh=0|1] [density=1] [trim=0.5] [reference=defaults] [t0=15] [out=FILE.off]\n", argv[0]);
+                         "[eval=exact|interpolated] [radius=4] [distance=0.1] [error=distance/5] [evals=2000] [mesh=0|1] [density=1] [trim=0.5] [reference=defaults] [t0=22] [out=FILE.off]\n", argv[0]);
     return 2;
   }
   std::map<std::string, std::string> kv{{"shape", "bumpy_sphere"}, {"sigma", "0.5"}, {"model", "nlpss"},
-                                        {"mesher", "sm"}, {"radius", "4"}, {"distance", "0.12"}, {"evals", "2000"}, {"mesh", "1"}, {"eval", "default"}};
+                                        {"mesher", "sm"}, {"radius", "4"}, {"distance", "0.1"}, {"evals", "2000"}, {"mesh", "1"}, {"eval", "default"}};
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
     const auto e = a.find('=');
@@ -207,7 +207,7 @@ int main(int argc, char** argv)
     }
     if (kv["model"] == "apss")  // at the NLPSS default coarse scale t0
       return run(CGAL::APSS_surface_3<K>(samples, CGAL::NLPSS::Parameters().t0), 0.0, gt, diag, border, kv, label);
-    // As `nlpss reconstruct`: the meshing defaults (t0 = 15 s, interpolated evaluation).
+    // As `nlpss reconstruct`: the meshing defaults (the filtering ones, interpolated evaluation).
     CGAL::NLPSS::Parameters prm = CGAL::NLPSS::Parameters::for_meshing();
     if (kv["eval"] == "interpolated") prm.evaluation = CGAL::NLPSS::Evaluation::interpolated;
     else if (kv["eval"] == "exact") prm.evaluation = CGAL::NLPSS::Evaluation::exact;

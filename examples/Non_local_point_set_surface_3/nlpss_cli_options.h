@@ -107,7 +107,7 @@ inline const char* common_options_help()
 "  --local              the local model alone (for comparison), at scale t0 if --t0 is\n"
 "                       given, else at the scale chosen by cross-validation (see nlpss\n"
 "                       info --local); t1 and the non-local options are then ignored\n"
-"  --t0 L               coarse scale (default 22x, reconstruct 15x); the patch size follows it\n"
+"  --t0 L               coarse scale (default 22x); the patch size follows it\n"
 "  --t1 L               fine scale (default: 5 times the estimated noise, at least 3x and\n"
 "                       at most t0/2; see nlpss info); t1 < t0\n"
 "  --patch-size L       patch side l (default t0/3)\n"

@@ -349,10 +349,9 @@ private:
     std::vector<double> fb_value;  // <p_i - Pi^t_f(p_i), n^t_f>
     std::vector<Vector3> result, result_n;  // the result at the samples and its normal
     std::shared_ptr<const NLPSS::internal::Fixed_radius_grid> result_grid;  // the results, at the normals' radius
-    // Evaluation::interpolated: the coarse primitive at every base point and the height of the
-    // result above it, <result_i - Pi^t0(p_i), n^t0>.
+    // Evaluation::interpolated: the coarse primitive at every base point (with the results
+    // and their normals, the terms of the blend).
     std::vector<NLPSS::internal::Algebraic_sphere> base_fit;
-    std::vector<double> height;
 
     static const std::shared_ptr<const PSS_sample_set_3>& checked(const std::shared_ptr<const PSS_sample_set_3>& s, const NLPSS::Parameters& p)
     {
@@ -586,10 +585,6 @@ private:
               N, [&](std::size_t i) { result_n[i] = NLPSS::internal::height_field_normal(*result_grid, result[i], result_n[i]); },
               stage[normal_stage]))
         throw NLPSS::Operation_cancelled();
-      if (interpolated) {
-        height.resize(N);
-        for (std::size_t i = 0; i < N; ++i) height[i] = (result[i] - base[i]).dot(base_n[i]);
-      }
       if (cb && !cb(1.0)) throw NLPSS::Operation_cancelled();
     }
 
@@ -799,35 +794,42 @@ private:
       return len > 1e-12 ? Vector3(v / len) : a;
     }
 
-    // Evaluation::interpolated: f_NL(x) = sum_j w_j (s_j(x) - h_j) / sum_j w_j over the 8
-    // samples nearest to x, s_j the coarse primitive fitted at Pi^t0(p_j) (a signed distance),
-    // h_j the height of the result above it, w_j = (1 - d_j^2 / d_8^2)^2 (zero for the 8th:
-    // continuous in x). Each term is the distance to the primitive offset by h_j, which
-    // passes through the result at p_j: no projection per evaluation, f^t0 and m_NL are
-    // blended together from the construction's fits.
+    // Evaluation::interpolated: f_NL(x) = sum_j w_j t_j(x) / sum_j w_j over the 8 samples
+    // nearest to x, w_j = (1 - d_j^2 / d_8^2)^2 (zero for the 8th: continuous in x), t_j the
+    // signed distance to the sphere through the result r_j with the result normal there and
+    // the curvature of the coarse primitive s_j fitted at Pi^t0(p_j): a Hermite blend, so the
+    // zero set between the samples follows the slope of the relief the results recovered. (The
+    // coarse spheres offset through r_j, sum_j w_j (s_j(x) - h_j), keep n^t0 between the
+    // samples: on the bunny at t0 = 22 s their faces were 1.19 x the filtered samples' RMS and
+    // got worse with finer meshes; doc/benchmarks.md, twenty-third run.) f^t0 is the same blend
+    // of the s_j, and m_NL the difference: no projection per evaluation.
     NLPSS::NLPSS_evaluation interpolated_evaluation(const Vector3& x) const
     {
       thread_local std::vector<NLPSS::Neighbor> nb;
       work->k_nearest(x, interpolation_neighbors, nb);
-      double sw = 0, sd = 0, sh = 0;
-      Vector3 n = Vector3::Zero();
+      double sw = 0, sd = 0, st = 0;
+      Vector3 n = Vector3::Zero(), nt = Vector3::Zero();
       unsigned flags = 0;
       const bool found = NLPSS::internal::blend_nearest(nb, [&](std::uint32_t j, double w) {
         const NLPSS::internal::Algebraic_sphere& s = base_fit[j];
+        const NLPSS::internal::Algebraic_sphere t =
+            NLPSS::internal::Algebraic_sphere::tangent_at(result[j], result_n[j], s.u4, s.scale);
         sw += w;
         sd += w * s.distance(x);
-        sh += w * height[j];
+        st += w * t.distance(x);
         n += w * s.normal(x);
+        nt += w * t.normal(x);
         flags |= base_flags[j];
       });
       if (!found) return undefined_evaluation();
       NLPSS::NLPSS_evaluation e;
       e.flags = flags;
       e.coarse_value = sd / sw;
-      e.displacement = sh / sw;
-      e.value = e.coarse_value - e.displacement;
-      const double len = n.norm();
-      e.base_normal = e.normal = len > 1e-12 ? Vector3(n / len) : base_n[nb.front().first];
+      e.value = st / sw;
+      e.displacement = e.coarse_value - e.value;
+      const double len = n.norm(), len_t = nt.norm();
+      e.base_normal = len > 1e-12 ? Vector3(n / len) : base_n[nb.front().first];
+      e.normal = len_t > 1e-12 ? Vector3(nt / len_t) : e.base_normal;
       e.base_point = x - e.coarse_value * e.base_normal;
       return e;
     }

@@ -72,6 +72,9 @@ struct Reconstruction_report
   bool reoriented = false;
   /// Calls of the implicit function during meshing (the oracle calls).
   std::size_t evaluations = 0;
+  /// The number of vertices the progress estimate expected (from the curvature of f at 64
+  /// samples; within about 0.5-1.5 x of the output's on closed surfaces).
+  double expected_vertices = 0;
   /// The average spacing s of the samples.
   double spacing = 0, t0 = 0, trim_distance = 0;
   /// \var t0
@@ -113,7 +116,7 @@ namespace parameters {
 CGAL_NLPSS_RECONSTRUCTION_NP(facet_angle)
 /// Upper bound of the surface Delaunay ball radius, in average spacings (default 4).
 CGAL_NLPSS_RECONSTRUCTION_NP(facet_radius)
-/// Upper bound of the facet-centre to surface distance, in average spacings (default 0.12).
+/// Upper bound of the facet-centre to surface distance, in average spacings (default 0.1).
 CGAL_NLPSS_RECONSTRUCTION_NP(facet_distance)
 /// Tolerance of the surface intersections along the Voronoi edges, in average spacings (default facet_distance / 5).
 CGAL_NLPSS_RECONSTRUCTION_NP(error_bound)
@@ -181,6 +184,40 @@ void run_mesher_watched(const Mesh& mesh, const Callback& callback, Oracle_progr
   CGAL::get_default_random() = random;
 }
 
+// The number of vertices a mesher places on the zero set of f over `area`: facets of
+// circumradius r = min(R, sqrt(2 d / kappa)) (a chord at distance d of a circle of curvature
+// kappa), kappa the largest curvature of the zero set over R / 4 (normals by f's gradient), at
+// 64 samples spread along their order, about 3.5 r^2 of surface per vertex. Within 0.55-1.4 x
+// of Mesh_3's and Surface_mesher's counts on 20k-100k samples of seven shapes (the old rule,
+// area over (6 d)^2, was 10-100 x too many and the bar stood still while the mesher ran).
+// About 2800 calls of f, before the mesher's are counted.
+template <class Function>
+double expected_mesh_vertices(const Function& f, double radius, double distance, double area)
+{
+  const PSS_sample_set_3& S = f.samples();
+  const std::size_t N = S.size(), M = (std::min<std::size_t>)(N, 64);
+  const double delta = radius / 4;
+  double sum = 0;
+  std::size_t count = 0;
+  for (std::size_t k = 0; k < M; ++k) {
+    Vector3 x = S.point(k * N / M);
+    for (int it = 0; it < 2; ++it) x -= f.value(x) * f.unit_normal(x);  // onto the zero set
+    const Vector3 n = f.unit_normal(x);
+    if (!x.allFinite() || !n.allFinite()) continue;
+    const Vector3 a = (std::abs(n.x()) < 0.9 ? Vector3::UnitX() : Vector3::UnitY()).cross(n).normalized();
+    const Vector3 b = n.cross(a);
+    double kappa = 0;
+    for (const Vector3& u : {a, b}) {
+      const Vector3 dn = f.unit_normal(x + delta * u) - f.unit_normal(x - delta * u);
+      if (dn.allFinite()) kappa = (std::max)(kappa, dn.norm() / (2 * delta));
+    }
+    sum += (std::max)(1 / (radius * radius), kappa / (2 * distance));
+    ++count;
+  }
+  const double per_area = count ? sum / double(count) : 1 / (radius * radius);
+  return (std::max)(100.0, area * per_area / 3.5);
+}
+
 struct Cancelled_in_oracle {};
 
 // The function handed to the meshers: Epick points, counting, cancellation.
@@ -219,13 +256,14 @@ struct Criteria_values
     using CGAL::parameters::get_parameter;
     angle = choose_parameter(get_parameter(np, CGAL::internal_np::nlpss_facet_angle), 25.0);
     radius = choose_parameter(get_parameter(np, CGAL::internal_np::nlpss_facet_radius), 4.0);
-    // Distance 0.12 s: at 0.15 s the faces of the interpolated NLPSS (50k, sigma 0.5 %, Mesh_3)
-    // were 1.06-1.15 x the filtered samples' RMS to the truth on the five closed shapes of the
-    // benchmark, 1.05-1.09 x at 0.12 s (1.2-1.6 x the vertices, 1.05-1.4 x the meshing time);
-    // the filter had become more accurate than the mesh (at 0.2 s, 1.10 x when the filter was
-    // less accurate). The tolerance far below the noise of the zero set: distance / 5 against
-    // / 20 took 15 % fewer oracle calls at the same face RMS.
-    distance = choose_parameter(get_parameter(np, CGAL::internal_np::nlpss_facet_distance), 0.12);
+    // Distance 0.1 s: with the Hermite blend of the interpolated evaluation, the faces at
+    // 0.12 s were 1.00-1.10 x the filtered samples' RMS to the truth (50k, sigma 0.5 %,
+    // Mesh_3; the blob, with the fewest vertices, at 1.10 x), at 0.1 s 0.97-1.05 x with fewer
+    // vertices than the previous blend had at 0.12 s (doc/benchmarks.md, twenty-third run).
+    // Before: 0.2, 0.15 and 0.12 s, each time the filter had become more accurate than the
+    // mesh. The tolerance far below the noise of the zero set: distance / 5 against / 20 took
+    // 15 % fewer oracle calls at the same face RMS.
+    distance = choose_parameter(get_parameter(np, CGAL::internal_np::nlpss_facet_distance), 0.1);
     error = choose_parameter(get_parameter(np, CGAL::internal_np::nlpss_error_bound), distance / 5);
     trim_factor = choose_parameter(get_parameter(np, CGAL::internal_np::nlpss_trim_factor), 0.5);
     data_radius_factor = choose_parameter(get_parameter(np, CGAL::internal_np::nlpss_data_radius_factor), 2.0);
@@ -271,16 +309,17 @@ bool mesh_implicit_function(const Function& f, PolygonMesh& out, const NP& np, d
   rep.error_bound = cv.error * s;
   rep.trim_distance = cv.trim_factor > 0 ? (std::max)(cv.trim_factor * f.t0(), 2 * s) : 0;
 
-  // Oracle with progress: expected calls from the area (about 1.2 s^2 per sample) and the
-  // radius bound (about 70 calls per vertex for Surface_mesher, 110 for Mesh_3, measured with
-  // the intersections from values; 170 and 300 with CGAL's bisection).
+  // Oracle with progress: the expected calls, from the vertices expected on the area (about
+  // 1.2 s^2 per sample) at the curvature of f (see expected_mesh_vertices()) and about 75 calls
+  // per vertex for Surface_mesher, 95 for Mesh_3 (measured with the intersections from values,
+  // 50k-100k samples, closed shapes; an open surface's closing far from the data costs up to 10
+  // times more calls, and the bar then waits at 99 %).
   auto progress = std::make_shared<Oracle_progress>();
   progress->begin = progress_begin;
   progress->end = progress_begin + 0.9 * (1 - progress_begin);
   const double area = 1.2 * s * s * double(f.samples().size());
-  const double r = (std::min)(rep.radius_bound, 6 * rep.distance_bound);
-  const double expected_vertices = (std::max)(100.0, area / (1.0 * r * r));
-  progress->expected_calls = expected_vertices * (cv.mesher == Mesher::mesh_3 ? 110.0 : 70.0);
+  rep.expected_vertices = expected_mesh_vertices(f, rep.radius_bound, rep.distance_bound, area);
+  progress->expected_calls = rep.expected_vertices * (cv.mesher == Mesher::mesh_3 ? 95.0 : 75.0);
   f.reset_number_of_evaluations();
   Oracle_function<Function> oracle{f, progress};
 
@@ -531,7 +570,7 @@ Either way the function returns false and the report says `cancelled`.
 
 \cgalNamedParamsBegin
  the parameters of `NLPSS::parameters` (facet_angle 25, facet_radius 4 s, facet_distance
- 0.12 s, error_bound facet_distance/5 s, trim_factor 0.5, data_radius_factor 2, mesher,
+ 0.1 s, error_bound facet_distance/5 s, trim_factor 0.5, data_radius_factor 2, mesher,
  topology `manifold_with_boundary`, report), and CGAL's `callback`, `random_seed` (seeds
  `CGAL::get_default_random()` used by Surface_mesher's seed search; Mesh_3 is seeded by its
  domain), `vertex_normal_map`.

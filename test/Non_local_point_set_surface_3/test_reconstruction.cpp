@@ -388,6 +388,15 @@ TEST(Reconstruction, ReliefNlpssAgainstApssBestScale)
   std::printf("dimpled sphere: interpolated / exact evaluation: mesh RMS ratio %.3f, time ratio %.3f\n",
               ef.rms / e.rms, rep_fast.mesh_seconds / rep.mesh_seconds);
   expect_closed_manifold(mesh_fast, 2);
+  // The progress bar's vertex estimate (the curvature of f at 64 samples) against the mesh:
+  // 0.55-1.4 x on 20k-100k samples of seven shapes (doc/benchmarks.md, twenty-third run).
+  for (const Reconstruction_report* r : {&rep, &rep_fast}) {
+    const double q = r->expected_vertices / double(r->number_of_vertices);
+    std::printf("dimpled sphere: expected / placed vertices %.0f / %zu = %.2f\n", r->expected_vertices,
+                r->number_of_vertices, q);
+    EXPECT_GT(q, 0.4);
+    EXPECT_LT(q, 2.5);
+  }
   EXPECT_LE(ef.hausdorff, 0.01);
   EXPECT_LE(ef.rms, 1.3 * best_apss);
   EXPECT_LE(ef.rms, 1.3 * e.rms);
@@ -403,7 +412,8 @@ TEST(ReconstructionFunction, InterpolatedEvaluationMatchesExactAtSamples)
   for (std::size_t i = 0; i < in.samples->size(); i += 97)
     EXPECT_EQ(interp.non_local_displacement(i), exact.non_local_displacement(i));
   // Off the samples, f differs by the interpolation of m_NL over 8 neighbours: a fraction
-  // of the noise (RMS; measured 0.23 sigma), and f keeps its sign far from the zero set.
+  // of the noise (RMS; measured 0.07 sigma, 0.23 with the coarse spheres offset through the
+  // results before the Hermite blend), and f keeps its sign far from the zero set.
   const double sigma = 0.003 * in.diag;
   double s2 = 0;
   int count = 0;
@@ -418,11 +428,15 @@ TEST(ReconstructionFunction, InterpolatedEvaluationMatchesExactAtSamples)
   }
   const double rms = std::sqrt(s2 / count);
   std::printf("interpolated vs exact f_NL off the samples: RMS difference %.3g sigma\n", rms / sigma);
-  EXPECT_LE(rms, 0.5 * sigma);
+  EXPECT_LE(rms, 0.2 * sigma);
 }
 
-// Exact samples of a sphere: the coarse primitives cached at the samples are the sphere itself
-// and every height is 0, so the blend is the signed distance to the sphere, to rounding.
+// Exact samples of a sphere: every result is its sample, the coarse primitives cached at the
+// samples are the sphere itself, and each term of the blend is the sphere turned by the error of
+// its result normal (a quadratic height field over the results: the sphere's quartic term and
+// the asymmetric neighbourhoods leave it about 1e-6 off). So the blend is the signed distance to
+// the sphere up to that error times the reach of a term (its 8 nearest samples and the 6 s
+// band of x), and its coarse part f^t0 to rounding.
 // (S_t0 over the samples: the means of cell representatives lie inside a curved surface.)
 TEST(ReconstructionFunction, InterpolatedEvaluationReproducesSphere)
 {
@@ -436,18 +450,31 @@ TEST(ReconstructionFunction, InterpolatedEvaluationReproducesSphere)
   prm.coarse_cell = Length::spacings(0);
   const NLPSS_surface nl(samples, prm);
   const double s = samples->average_spacing();
+  double normal_error = 0;  // of the results' normals
+  for (std::size_t i = 0; i < samples->size(); ++i) {
+    const CGAL::NLPSS::PSS_projection r = nl.project_sample(i);
+    EXPECT_LT(std::abs((r.point - c).norm() - R), 1e-9 * R);
+    normal_error = (std::max)(normal_error, (r.normal - (r.point - c).normalized()).norm());
+  }
+  EXPECT_LT(normal_error, 1e-4);  // measured 9.7e-6
   Rng rng(11);
-  double worst = 0;
+  double worst = 0, worst_normal = 0, worst_coarse = 0;
   for (int i = 0; i < 500; ++i) {
     Vector3 d(rng.gaussian(), rng.gaussian(), rng.gaussian());
     d.normalize();
     const Vector3 x = c + (R + 6 * s * (rng.uniform() - 0.5)) * d;
     const CGAL::NLPSS::NLPSS_evaluation e = nl.evaluate_non_local(x);
-    worst = (std::max)(worst, std::abs(e.value - ((x - c).norm() - R)));
-    EXPECT_LT((e.normal - (x - c).normalized()).norm(), 1e-9);
+    const double truth = (x - c).norm() - R;
+    worst = (std::max)(worst, std::abs(e.value - truth));
+    worst_coarse = (std::max)(worst_coarse, std::abs(e.coarse_value - truth));
+    worst_normal = (std::max)(worst_normal, (e.normal - (x - c).normalized()).norm());
+    EXPECT_LT((e.base_normal - (x - c).normalized()).norm(), 1e-9);
   }
-  std::printf("interpolated f_NL on an exact sphere: max |f - signed distance| = %.3g R\n", worst / R);
-  EXPECT_LT(worst, 1e-9 * R);
+  std::printf("interpolated f_NL on an exact sphere: max |f - signed distance| = %.3g R, normals %.3g "
+              "(results' normals %.3g), f^t0 %.3g R\n", worst / R, worst_normal, normal_error, worst_coarse / R);
+  EXPECT_LT(worst_coarse, 1e-9 * R);
+  EXPECT_LT(worst, 10 * s * normal_error + 1e-9 * R);
+  EXPECT_LT(worst_normal, 2 * normal_error + 1e-9);
 }
 
 TEST(Reconstruction, OpenHemisphereIsTrimmed)

@@ -181,17 +181,17 @@ struct Parameters
   /// to `for_meshing()`, which selects `Evaluation::interpolated`).
   Evaluation evaluation = Evaluation::exact;
 
-  /// The defaults with `evaluation = Evaluation::interpolated` and t0 = 15 s: the default of the
+  /// The defaults with `evaluation = Evaluation::interpolated`: the default of the
   /// reconstruction functions, whose meshers evaluate f_NL millions of times away from the
-  /// samples (with `Evaluation::exact`, 25 minutes of meshing for 25 000 samples).
+  /// samples (with `Evaluation::exact`, 25 minutes of meshing for 25 000 samples). The same t0
+  /// as the filter's, so that the mesh keeps what `nlpss smooth` recovers.
   static Parameters for_meshing()
   {
+    // (Until the Hermite blend of the interpolated evaluation, t0 was 15 s here: at 22 s the
+    // coarse spheres offset through the results left the bunny's faces 1.19 x its filtered
+    // samples' RMS and grew sheets off the fandisk before the winding-number far field.)
     Parameters p;
     p.evaluation = Evaluation::interpolated;
-    // t0 = 22 s (the filtering default) grew sheets away from the surface of the fandisk
-    // (50k samples, sigma 0.5 %: 161 458 faces trimmed as farther than t0 / 2 from every
-    // sample, the rest not closed); 15 s, the scale of the meshing benchmarks, is kept.
-    p.t0 = Length::spacings(15);
     return p;
   }
 

@@ -34,6 +34,19 @@ struct Algebraic_sphere
     return s;
   }
 
+  // The sphere through `point` with unit normal `unit_normal` there and the curvature u4 (in
+  // the units of `scale`) of another primitive: the Hermite primitive of a point and its
+  // normal, bent like the surface it came from. Normalized by construction (u0 = 0, |ul| = 1).
+  static Algebraic_sphere tangent_at(const Vector3& point, const Vector3& unit_normal, double u4, double scale)
+  {
+    Algebraic_sphere s;
+    s.center = point;
+    s.scale = scale;
+    s.ul = unit_normal;
+    s.u4 = u4;
+    return s;
+  }
+
   // No primitive: NaN distance and normal everywhere.
   static Algebraic_sphere undefined()
   {
