@@ -204,8 +204,8 @@ double expected_mesh_vertices(const Function& f, double radius, double distance,
     for (int it = 0; it < 2; ++it) x -= f.value(x) * f.unit_normal(x);  // onto the zero set
     const Vector3 n = f.unit_normal(x);
     if (!x.allFinite() || !n.allFinite()) continue;
-    const Vector3 a = (std::abs(n.x()) < 0.9 ? Vector3::UnitX() : Vector3::UnitY()).cross(n).normalized();
-    const Vector3 b = n.cross(a);
+    Vector3 a, b;
+    tangent_frame(n, a, b);
     double kappa = 0;
     for (const Vector3& u : {a, b}) {
       const Vector3 dn = f.unit_normal(x + delta * u) - f.unit_normal(x - delta * u);
@@ -258,7 +258,7 @@ struct Criteria_values
     radius = choose_parameter(get_parameter(np, CGAL::internal_np::nlpss_facet_radius), 4.0);
     // Distance 0.1 s: with the Hermite blend of the interpolated evaluation, the faces at
     // 0.12 s were 1.00-1.10 x the filtered samples' RMS to the truth (50k, sigma 0.5 %,
-    // Mesh_3; the blob, with the fewest vertices, at 1.10 x), at 0.1 s 0.97-1.05 x with fewer
+    // Mesh_3; the blob, with the fewest vertices, at 1.10 x), at 0.1 s 0.95-1.05 x with fewer
     // vertices than the previous blend had at 0.12 s (doc/benchmarks.md, twenty-third run).
     // Before: 0.2, 0.15 and 0.12 s, each time the filter had become more accurate than the
     // mesh. The tolerance far below the noise of the zero set: distance / 5 against / 20 took

@@ -38,6 +38,13 @@ bool height_field_slope(const Eigen::Matrix<double, 6, 6>& M, const Eigen::Matri
   return true;
 }
 
+// An orthonormal frame (a, b) of the plane orthogonal to the unit vector n, with n = a x b.
+inline void tangent_frame(const Vector3& n, Vector3& a, Vector3& b)
+{
+  a = (std::abs(n.x()) < 0.9 ? Vector3::UnitX() : Vector3::UnitY()).cross(n).normalized();
+  b = n.cross(a);
+}
+
 // The normal at c of the points of `grid` within its radius r, oriented like n0 (a unit
 // vector); n0 itself where fewer than 12 points carry weight or they do not determine a
 // quadratic (collinear points), and the slope of a plane (6 points or more) in between. The
@@ -46,8 +53,8 @@ inline Vector3 height_field_normal(const Fixed_radius_grid& grid, const Vector3&
 {
   if (!c.allFinite() || !n0.allFinite()) return n0;
   const double r = grid.radius(), r2 = r * r;
-  const Vector3 a = (std::abs(n0.x()) < 0.9 ? Vector3::UnitX() : Vector3::UnitY()).cross(n0).normalized();
-  const Vector3 b = n0.cross(a);
+  Vector3 a, b;
+  tangent_frame(n0, a, b);
   // Normal equations of h = x0 + x1 u + x2 v + x3 u^2 + x4 uv + x5 v^2, (u, v) in units of r.
   Eigen::Matrix<double, 6, 6> M = Eigen::Matrix<double, 6, 6>::Zero();
   Eigen::Matrix<double, 6, 1> y = Eigen::Matrix<double, 6, 1>::Zero();
