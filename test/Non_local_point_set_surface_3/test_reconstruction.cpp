@@ -397,7 +397,10 @@ TEST(Reconstruction, ReliefNlpssAgainstApssBestScale)
     EXPECT_GT(q, 0.4);
     EXPECT_LT(q, 2.5);
   }
-  EXPECT_LE(ef.hausdorff, 0.01);
+  // Parallel Mesh_3 places its vertices differently from run to run, and the maximum follows:
+  // over 26 runs here 0.84-1.00 % of the diagonal (the exact evaluation's 0.82-0.90 %), ratio
+  // 1.00-1.18 x; an absolute bound at 1 % failed on CI at 1.0009 % (0.824 % exact: 1.21 x).
+  EXPECT_LE(ef.hausdorff, 1.3 * e.hausdorff);
   EXPECT_LE(ef.rms, 1.3 * best_apss);
   EXPECT_LE(ef.rms, 1.3 * e.rms);
 }
@@ -804,7 +807,9 @@ TEST(Reconstruction, PointSet3LikeVector)
   print("sphere NLPSS Mesh_3 Point_set_3", rep, e3);
   EXPECT_EQ(rep.mesher, Mesher::mesh_3);
   expect_closed_manifold(m3, 2);
-  EXPECT_LE(e3.hausdorff, 0.01);
+  // Parallel Mesh_3 varies from run to run: 0.72-0.94 % over 25 runs; the bound catches a
+  // wrong mesh, not the spread.
+  EXPECT_LE(e3.hausdorff, 0.015);
 
   const APSS apss_ps(ps, Length::spacings(6), ps.parameters()), apss_v(in.samples, Length::spacings(6));
   SM a, b;
