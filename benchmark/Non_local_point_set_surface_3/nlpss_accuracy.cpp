@@ -487,7 +487,9 @@ static int run(int argc, char** argv)
       CGAL::project_onto_point_set_surface<CGAL::Parallel_tag>(p, make(Length::absolute(sel.scale)), np());
       const double s = seconds_since(t_start);
       std::string scores;
-      for (const auto& c : sel.scores) scores += " " + fmt("%.3g", c.scale / samples->average_spacing()) + ":" + fmt("%.4g", c.cv_rms);
+      for (const auto& c : sel.scores)
+        scores += " " + fmt("%.3g", c.scale / samples->average_spacing()) + ":" + fmt("%.4g", c.cv_rms) +
+                  (c.self_influence > 0 ? "/h=" + fmt("%.3g", c.self_influence) + "/e=" + fmt("%.3g", c.error_rms) : "");
       std::printf("# %s_auto: t %.3g s (scores%s)\n", name.c_str(), sel.scale / samples->average_spacing(), scores.c_str());
       rep.line("auto", {name + "_auto", "t=" + fmt("%.3g", sel.scale / samples->average_spacing()), evaluate(truth(), p), s,
                         meter.peak_kib()});

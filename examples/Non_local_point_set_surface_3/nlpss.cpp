@@ -96,11 +96,17 @@ void print_scores(const CGAL::NLPSS::Scale_selection& sel, double s)
 {
   std::cout << "  cross-validation on " << sel.queries << " samples, footprints on the surface at " << fmt(sel.pilot_scale / s)
             << " s, RMS residual to the surface fitted without them:\n";
-  for (const auto& c : sel.scores)
-    std::cout << "    t = " << std::setw(6) << fmt(c.scale / s) << " s: " << fmt(c.cv_rms) << " (" << fmt(c.cv_rms / s)
-              << " s)" << (c.scale == sel.scale ? "  <- chosen" : "") << "\n";
+  const bool in_sample = std::any_of(sel.scores.begin(), sel.scores.end(), [](const auto& c) { return c.self_influence > 0; });
+  for (const auto& c : sel.scores) {
+    std::cout << "    t = " << std::setw(6) << fmt(c.scale / s) << " s: " << fmt(c.cv_rms) << " (" << fmt(c.cv_rms / s) << " s)";
+    if (in_sample) std::cout << ", self-influence " << fmt(c.self_influence) << ", projection error " << fmt(c.error_rms);
+    std::cout << (c.scale == sel.scale ? "  <- chosen" : "") << "\n";
+  }
+  if (in_sample)
+    std::cout << "    (ranked by the projection error: (1 - h)^2 (score^2 - sigma^2) + h^2 sigma^2, h the self-influence,\n"
+                 "     sigma^2 the lowest score squared; the candidates within a factor 2 of the earlier passes' choice)\n";
   if (sel.automatic && std::none_of(sel.scores.begin(), sel.scores.end(), [&](const auto& c) { return c.scale == sel.scale; }))
-    std::cout << "    (the chosen scale is the minimum of a parabola through the three lowest scores)\n";
+    std::cout << "    (the chosen scale is the minimum of a parabola through the three lowest values)\n";
 }
 
 // The local model of --local: at --t0, else at the scale chosen by cross-validation.

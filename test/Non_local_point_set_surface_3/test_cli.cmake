@@ -115,7 +115,7 @@ run(out_is_input 2 REGEX "is the input file" ARGS smooth small.ply small.ply --f
 # ---- every subcommand ---------------------------------------------------------------------
 run(info 0 REGEX "samples: +600.*average spacing s.*coarse cells: +([0-9.e-]+ \\([0-9.]+ s, [a-z0-9 ./,]+. S_t0 over [0-9]+ representatives\\)|none \\(S_t0 over the samples\\)).*h: .*noise estimate" ARGS info small.ply)
 run(info_local 0 REGEX "samples: +600" ARGS info small.ply --local --operator rimls)
-run(info_local_scale 0 REGEX "t: +[0-9.e-]+ \\([0-9.]+ s, cross-validated\\).*footprints on the surface at [0-9.]+ s.*t = +2 s: .*t = +32 s: " ARGS info small.ply --local)
+run(info_local_scale 0 REGEX "t: +[0-9.e-]+ \\([0-9.]+ s, cross-validated\\).*footprints on the surface at [0-9.]+ s.*t = +[0-9.]+ s: [0-9.e-]+ \\([0-9.e-]+ s\\), self-influence [0-9.e-]+, projection error [0-9.e-]+.*t = +[0-9.]+ s: .*t = +[0-9.]+ s: .*ranked by the projection error" ARGS info small.ply --local)
 run(info_local_given 0 REGEX "t: +[0-9.e-]+ \\(5 s, given\\)" ARGS info small.ply --local --t0 5x)
 run(info_estimates_normals 0 REGEX "no normals: estimating them" ARGS info nonormals.ply)
 foreach(f small.xyz small.pwn small.off small_ascii.ply plane.ply)

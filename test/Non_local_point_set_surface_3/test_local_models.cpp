@@ -159,9 +159,22 @@ TEST(AllModels, LocalScaleIsCrossValidated)
     const CGAL::NLPSS::Scale_selection sel = CGAL::NLPSS::select_local_scale<CGAL::Parallel_tag>(model);
     EXPECT_TRUE(sel.automatic);
     EXPECT_GE(sel.queries, 3000u);
-    ASSERT_EQ(sel.scores.size(), 9u);  // 2 to 32 spacings in ratio sqrt 2
-    EXPECT_NEAR(sel.scores.front().scale, 2 * sp, 1e-12 * sp);
-    EXPECT_NEAR(sel.scores.back().scale, 32 * sp, 1e-9 * sp);
+    // The second pass's candidates: those of 2 to 32 spacings in ratio sqrt 2 within a factor 2
+    // of the first choice (3 to 5 of them), the choice among them.
+    ASSERT_GE(sel.scores.size(), 3u);
+    ASSERT_LE(sel.scores.size(), 5u);
+    for (std::size_t k = 1; k < sel.scores.size(); ++k)
+      EXPECT_NEAR(sel.scores[k].scale / sel.scores[k - 1].scale, std::sqrt(2.0), 1e-9);
+    EXPECT_GE(sel.scores.front().scale, 2 * sp * (1 - 1e-12));
+    EXPECT_LE(sel.scores.back().scale, 32 * sp * (1 + 1e-9));
+    EXPECT_GE(sel.scale, sel.scores.front().scale);
+    EXPECT_LE(sel.scale, sel.scores.back().scale);
+    // The sample's weight in its own fit falls as the fits widen (about 1 / t^2).
+    for (std::size_t k = 0; k < sel.scores.size(); ++k) {
+      EXPECT_GT(sel.scores[k].self_influence, 0.0);
+      EXPECT_LT(sel.scores[k].self_influence, 0.5);
+      if (k > 0) EXPECT_LT(sel.scores[k].self_influence, sel.scores[k - 1].self_influence);
+    }
     const double e = rms_after_projection(model.at_scale(Length::absolute(sel.scale)), pts, gt);
     std::printf("%s: automatic t %.3g s RMS %.5g, best of the sweep t %g s RMS %.5g (%.3fx)\n", name, sel.scale / sp, e,
                 best_t, best, e / best);

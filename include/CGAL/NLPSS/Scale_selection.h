@@ -28,6 +28,8 @@ struct Scale_score
 {
   double scale = 0;   ///< the candidate scale t (absolute)
   double cv_rms = 0;  ///< RMS of the samples' residuals to the surface fitted without them
+  double self_influence = 0;  ///< mean weight of a sample in its own fit (`select_local_scale()`; 0 otherwise)
+  double error_rms = 0;  ///< estimated RMS error of a sample's projection, up to a common offset (`select_local_scale()`; 0 otherwise)
 };
 
 /*!
@@ -53,7 +55,7 @@ average spacings on a sphere with relief at a noise of 0.5 % of the diagonal):
 */
 struct Scale_selection
 {
-  std::vector<Scale_score> scores;  ///< every candidate, in increasing scale
+  std::vector<Scale_score> scores;  ///< every candidate scored (by `select_local_scale()`: those of its last pass), in increasing scale
   double scale = 0;                 ///< the chosen scale (absolute)
   double prediction_rms = 0;        ///< the score at the chosen scale
   std::size_t queries = 0;          ///< number of query samples scored
@@ -143,14 +145,15 @@ private:
 
 // Cross-validation score of `model` at every scale of `candidates` (absolute, increasing) on
 // the query samples `queries`, whose footprints on the coarse surface are base[i] with unit
-// normals base_n[i]; the chosen scale is the minimum of the scores, refined by a parabola
-// through its neighbours in log scale. With one candidate the selection only scores it.
+// normals base_n[i]; the chosen scale is the minimum of the scores (with `in_sample`, of the
+// estimated error of a sample's own projection), refined by a parabola through its neighbours
+// in log scale. With one candidate the selection only scores it.
 template <class ConcurrencyTag, class LocalModel>
 Scale_selection select_scale(const LocalModel& model, const std::vector<double>& candidates,
                              const std::vector<std::size_t>& queries, const std::vector<Vector3>& base,
                              const std::vector<Vector3>& base_n, const Independent_normals& normals,
                              const std::vector<Independent_normals::Overrides>& left_out_normals,
-                             const Callback& callback = Callback())
+                             const Callback& callback = Callback(), bool in_sample = false)
 {
   Scale_selection sel;
   sel.queries = queries.size();
@@ -159,45 +162,68 @@ Scale_selection select_scale(const LocalModel& model, const std::vector<double>&
   const std::size_t T = candidates.size(), Q = queries.size();
   std::vector<LocalModel> models;
   for (double t : candidates) models.push_back(model.at_scale(Length::absolute(t)));
-  std::vector<double> r(T * Q, 0.0);
+  std::vector<double> r(T * Q, 0.0), r_in(in_sample ? T * Q : 0, 0.0);
   const bool done = parallel_for<ConcurrencyTag>(Q, [&](std::size_t a) {
     const std::size_t i = queries[a];
+    const double height = (S.point(i) - base[a]).dot(base_n[a]);
+    auto residuals = [&](const Fit_view& view, std::vector<double>& out) {
+      Fit_context guard(view);
+      for (std::size_t k = 0; k < T; ++k) {
+        unsigned flags = 0;
+        const Algebraic_sphere s = models[k].primitive(base[a], flags);
+        const double res = height - s.offset_along(base[a], base_n[a]);
+        out[k * Q + a] = std::isfinite(res) ? res : 0.0;
+      }
+    };
     Fit_view view;
     view.set = &S;
-    view.left_out = std::uint32_t(i);
     view.normals = &normals.normals();
+    if (in_sample) residuals(view, r_in);  // the same fits with the sample (and the normals it is part of)
+    view.left_out = std::uint32_t(i);
     view.normal_overrides = &left_out_normals[a];
-    Fit_context guard(view);
-    const double height = (S.point(i) - base[a]).dot(base_n[a]);
-    for (std::size_t k = 0; k < T; ++k) {
-      unsigned flags = 0;
-      const Algebraic_sphere s = models[k].primitive(base[a], flags);
-      const double res = height - s.offset_along(base[a], base_n[a]);
-      r[k * Q + a] = std::isfinite(res) ? res : 0.0;
-    }
+    residuals(view, r);
   }, callback);
   if (!done) throw Operation_cancelled();
   // Winsorised mean squares: residuals beyond 5 robust standard deviations (outliers, samples
   // across a sharp edge from their footprint) count as that bound.
-  std::vector<double> a(Q);
+  std::vector<double> a(Q), ms(T), h(T, 0.0);
   for (std::size_t k = 0; k < T; ++k) {
     for (std::size_t q = 0; q < Q; ++q) a[q] = std::abs(r[k * Q + q]);
     std::nth_element(a.begin(), a.begin() + Q / 2, a.end());
     const double c = 5 * 1.4826 * a[Q / 2];
-    double s = 0;
-    for (std::size_t q = 0; q < Q; ++q) { const double x = (std::min)(std::abs(r[k * Q + q]), c); s += x * x; }
-    sel.scores.push_back({candidates[k], std::sqrt(s / double(Q))});
+    double s = 0, sio = 0, soo = 0;
+    for (std::size_t q = 0; q < Q; ++q) {
+      const double x = (std::max)(-c, (std::min)(r[k * Q + q], c));
+      s += x * x;
+      if (in_sample) { sio += (std::max)(-c, (std::min)(r_in[k * Q + q], c)) * x; soo += x * x; }
+    }
+    ms[k] = s / double(Q);
+    // A linear smoother's in-sample residual is (1 - h) times its leave-one-out residual, h the
+    // sample's weight in its own fit.
+    if (in_sample && soo > 0) h[k] = (std::max)(0.0, (std::min)(1.0, 1 - sio / soo));
+    sel.scores.push_back({candidates[k], std::sqrt(ms[k])});
+  }
+  // What is ranked: the leave-one-out mean square (noise plus the prediction error), or the
+  // error of the sample's own projection, (1 - h)^2 (ms - sigma^2) + h^2 sigma^2, with sigma^2
+  // the lowest mean square (the prediction error at the best scale is a few per cent of it).
+  std::vector<double> y = ms;
+  if (in_sample) {
+    const double s2 = *std::min_element(ms.begin(), ms.end());
+    for (std::size_t k = 0; k < T; ++k) {
+      y[k] = (1 - h[k]) * (1 - h[k]) * (ms[k] - s2) + h[k] * h[k] * s2;
+      sel.scores[k].self_influence = h[k];
+      sel.scores[k].error_rms = std::sqrt((std::max)(0.0, y[k]));
+    }
   }
   std::size_t best = 0;
   for (std::size_t k = 1; k < T; ++k)
-    if (sel.scores[k].cv_rms < sel.scores[best].cv_rms) best = k;
+    if (y[k] < y[best]) best = k;
   sel.scale = candidates[best];
   sel.prediction_rms = sel.scores[best].cv_rms;
   if (best > 0 && best + 1 < T) {
-    // Vertex of the parabola through the three mean squares around the minimum, in log t.
+    // Vertex of the parabola through the three ranked values around the minimum, in log t.
     const double x0 = std::log(candidates[best - 1]), x1 = std::log(candidates[best]), x2 = std::log(candidates[best + 1]);
-    const double y0 = std::pow(sel.scores[best - 1].cv_rms, 2), y1 = std::pow(sel.scores[best].cv_rms, 2),
-                 y2 = std::pow(sel.scores[best + 1].cv_rms, 2);
+    const double y0 = y[best - 1], y1 = y[best], y2 = y[best + 1];
     const double d = (x0 - x1) * (x0 - x2) * (x1 - x2);
     const double A = (x2 * (y1 - y0) + x1 * (y0 - y2) + x0 * (y2 - y1)) / d;
     const double B = (x2 * x2 * (y0 - y1) + x1 * x1 * (y2 - y0) + x0 * x0 * (y1 - y2)) / d;
@@ -238,28 +264,55 @@ inline std::vector<double> candidate_scales(double spacing, double largest)
 
 } // namespace internal
 
-/// The footprints' scale of `select_local_scale()`'s second pass, as a multiple of the first
-/// pass's choice.
+/// The footprints' scale of `select_local_scale()`'s last pass, as a multiple of the first
+/// pass's choice (unless the input has thin parts).
 constexpr double local_scale_pilot_factor = 2;
-/// The smallest footprints' scale of `select_local_scale()`'s second pass, in average spacings.
+/// The smallest footprints' scale of `select_local_scale()`'s last pass, in average spacings
+/// (the footprints' scale of its thin-part pass).
 constexpr double local_scale_pilot_min = 11;
-/// The largest footprints' scale of `select_local_scale()`'s second pass, in average spacings.
+/// The largest footprints' scale of `select_local_scale()`'s last pass, in average spacings.
 constexpr double local_scale_pilot_max = 22;
+/// The last pass of `select_local_scale()` scores this many times the first pass's queries,
+/// over the candidates within a factor `local_scale_refinement_span` of the choice so far.
+constexpr std::size_t local_scale_refinement_queries = 3;
+/// See `local_scale_refinement_queries`.
+constexpr double local_scale_refinement_span = 2;
+/// `select_local_scale()` takes the input for thin parts where the lowest score over footprints
+/// at `local_scale_pilot_min` is below this fraction of the lowest over footprints at t0.
+constexpr double local_scale_thin_part_ratio = 0.8;
 
 /*!
 \ingroup PkgNLPSSRef
 \brief The scale of a local model chosen from the data alone: the cross-validated scale of
-`Scale_selection`, scored at `queries` samples whose footprints are their projections onto
-the model at a pilot scale.
+`Scale_selection`, scored at query samples whose footprints are their projections onto the
+model at a pilot scale.
 
 The pilot must be smooth, or its noisy normals bias the choice toward small scales (measured:
 the ridged torus at a noise of 0.25 % of the diagonal chose 3.6 s over footprints at 8 s,
 4.1 s at 22 s, its best 4 s), but not so smooth that it blurs thin parts (the elephant at 1 %:
-5.1 s at 22 s against its best 8 s, with residuals 1.8 times the noise at every scale). Two
-passes: the first with footprints at the NLPSS's default coarse scale (`Parameters::t0`,
-22 average spacings), the second at `local_scale_pilot_factor` times the first's choice,
-within [`local_scale_pilot_min`, `local_scale_pilot_max`] spacings (skipped when that is within
-10 % of the first pilot). The result is the second pass's selection, with its pilot scale.
+5.1 s at 22 s against its best 8 s, with residuals 1.8 times the noise at every scale). Three
+passes:
+- every candidate at `queries` samples, footprints at the NLPSS's default coarse scale
+  (`Parameters::t0`, 22 average spacings);
+- thin parts: the candidates up to `local_scale_pilot_min` spacings (the cheap ones) at the
+  same samples, footprints at `local_scale_pilot_min`. If its lowest score is below
+  `local_scale_thin_part_ratio` times the first pass's (measured 0.58-0.76 on the elephant,
+  0.88-1.00 on 25 other cases), its choice and pilot are kept; otherwise the pilot becomes
+  `local_scale_pilot_factor` times the first choice, within [`local_scale_pilot_min`,
+  `local_scale_pilot_max`] spacings (the first pilot when that is within 10 % of it);
+- the choice: the candidates within a factor `local_scale_refinement_span` of the choice so
+  far, at `local_scale_refinement_queries` times as many samples, over the pilot's footprints,
+  ranked by the error of a sample's own projection rather than by the leave-one-out score. The
+  projection includes the sample: with h its weight in its own fit (the self-influence, from
+  the fits with and without it: the in-sample residual of a linear smoother is 1 - h times the
+  leave-one-out one), the error is (1 - h)^2 (score^2 - sigma^2) + h^2 sigma^2, sigma^2 taken as
+  the lowest score squared. The leave-one-out score alone misses the h^2 sigma^2, largest at
+  small scales, and chose below the best scale in most cases.
+
+Where the scores are flat near their minimum, 4000 queries leave the choice to their noise; the
+last pass pays for more queries only near the minimum. The result is the last pass's selection
+(`Scale_selection::scores` are its candidates, with `Scale_score::self_influence` and
+`Scale_score::error_rms`), with its pilot scale.
 
 Use it as `model.at_scale(NLPSS::Length::absolute(select_local_scale(model).scale))`; the
 scale `model` was built with is not used. `candidates` are absolute and increasing; by default
@@ -278,17 +331,25 @@ Scale_selection select_local_scale(const LocalModel& model, std::vector<double> 
   for (const double t : candidates)
     if (!(t > 0) || !std::isfinite(t)) throw Invalid_parameter("select_local_scale: candidate scales must be positive and finite");
   std::sort(candidates.begin(), candidates.end());
-  const std::vector<std::size_t> q = internal::spread_samples(S, queries);
+  // The last pass's queries; every local_scale_refinement_queries-th of them is the first's.
+  const std::vector<std::size_t> q2 = internal::spread_samples(S, local_scale_refinement_queries * queries);
+  std::vector<std::size_t> q1;
+  for (std::size_t a = 0; a < q2.size(); a += local_scale_refinement_queries) q1.push_back(q2[a]);
   // Progress: the normals and their changes without each query, then each pass's footprints
-  // and scores (a second pass is assumed; the bar jumps to the end without it).
-  const internal::Stage_callbacks stages(callback, {0.1, 0.1, 0.05, 0.35, 0.05, 0.35});
+  // and scores (the thin-part pass scores the cheap candidates, the last one about 5
+  // candidates at 3 times the queries, each fit twice).
+  const internal::Stage_callbacks stages(callback, {0.08, 0.12, 0.02, 0.25, 0.02, 0.04, 0.05, 0.42});
   internal::Independent_normals normals;
   normals.build<ConcurrencyTag>(S, 18, stages[0]);
-  const std::vector<internal::Independent_normals::Overrides> left_out = normals.without_each<ConcurrencyTag>(q, stages[1]);
+  const std::vector<internal::Independent_normals::Overrides> left_out2 = normals.without_each<ConcurrencyTag>(q2, stages[1]);
+  std::vector<internal::Independent_normals::Overrides> left_out1;
+  for (std::size_t a = 0; a < q2.size(); a += local_scale_refinement_queries) left_out1.push_back(left_out2[a]);
   const double s = S.average_spacing();
-  std::vector<Vector3> base(q.size()), base_n(q.size());
-  auto select_over_pilot = [&](double pilot_scale, std::size_t stage) {
+  auto select_over_pilot = [&](double pilot_scale, const std::vector<double>& tried, const std::vector<std::size_t>& q,
+                               const std::vector<internal::Independent_normals::Overrides>& left_out, std::size_t stage,
+                               bool in_sample) {
     const LocalModel pilot = model.at_scale(Length::absolute(pilot_scale));
+    std::vector<Vector3> base(q.size()), base_n(q.size());
     const bool done = internal::parallel_for<ConcurrencyTag>(q.size(), [&](std::size_t a) {
       const PSS_projection c = pilot.project(S.point(q[a]));
       const bool ok = c.point.allFinite() && c.normal.allFinite();
@@ -296,20 +357,40 @@ Scale_selection select_local_scale(const LocalModel& model, std::vector<double> 
       base_n[a] = ok ? c.normal : S.normal(q[a]);
     }, stages[stage]);
     if (!done) throw Operation_cancelled();
-    Scale_selection sel = internal::select_scale<ConcurrencyTag>(model, candidates, q, base, base_n, normals, left_out, stages[stage + 1]);
+    Scale_selection sel = internal::select_scale<ConcurrencyTag>(model, tried, q, base, base_n, normals, left_out,
+                                                                 stages[stage + 1], in_sample);
     sel.pilot_scale = pilot_scale;
     return sel;
   };
   auto finished = [&](const Scale_selection& sel) {
-    if (!stages.done(5)) throw Operation_cancelled();
+    if (!stages.done(7)) throw Operation_cancelled();
     return sel;
   };
-  const Scale_selection first = select_over_pilot(Parameters().t0.resolve(s), 2);
-  if (!first.automatic) return finished(first);
-  const double pilot = (std::max)(local_scale_pilot_min * s,
-                                  (std::min)(local_scale_pilot_factor * first.scale, local_scale_pilot_max * s));
-  if (std::abs(std::log(pilot / first.pilot_scale)) < std::log(1.1)) return finished(first);
-  return finished(select_over_pilot(pilot, 4));
+  const double t0 = Parameters().t0.resolve(s);
+  const Scale_selection first = select_over_pilot(t0, candidates, q1, left_out1, 2, false);
+  if (!first.automatic || q2.size() <= q1.size()) return finished(first);
+  // Thin parts: over footprints at local_scale_pilot_min the lowest score falls well below the
+  // lowest over footprints at t0 (measured 0.58-0.76 on the elephant, 0.88-1.00 on 25 other
+  // cases). Only the candidates up to that pilot are scored there: the cheap ones.
+  const double thin_pilot = local_scale_pilot_min * s;
+  std::vector<double> small;
+  for (const double t : candidates)
+    if (t <= thin_pilot * (1 + 1e-9)) small.push_back(t);
+  double centre = first.scale;
+  double pilot = (std::max)(thin_pilot, (std::min)(local_scale_pilot_factor * first.scale, local_scale_pilot_max * s));
+  if (small.size() >= 3) {
+    const Scale_selection thin = select_over_pilot(thin_pilot, small, q1, left_out1, 4, false);
+    if (thin.prediction_rms < local_scale_thin_part_ratio * first.prediction_rms) {
+      centre = thin.scale;
+      pilot = thin_pilot;
+    }
+  }
+  if (std::abs(std::log(pilot / t0)) < std::log(1.1)) pilot = t0;
+  std::vector<double> near;
+  for (const double t : candidates)
+    if (std::abs(std::log(t / centre)) <= std::log(local_scale_refinement_span) * (1 + 1e-9)) near.push_back(t);
+  if (near.size() < 3) near = candidates;
+  return finished(select_over_pilot(pilot, near, q2, left_out2, 6, true));
 }
 } // namespace NLPSS
 } // namespace CGAL
