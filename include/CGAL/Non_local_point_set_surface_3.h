@@ -482,14 +482,20 @@ private:
       return d;
     }
 
-    void build(const Callback& cb)
+    void build(const Callback& user_cb)
     {
+      // The selection's share is predicted before t1 and t_f are known and the rest after; the
+      // two predictions can differ by a rounding, and the bar must never go back.
+      double shown = 0;
+      const Callback cb = user_cb ? Callback([&](double f) { shown = (std::max)(shown, f); return user_cb(shown); }) : Callback();
       base.resize(N); base_n.resize(N); base_flags.resize(N); disp.resize(N); value.resize(N);
       desc.assign(std::size_t(P) * N, 0.f);
       if (interpolated) base_fit.resize(N);
       const PSS_sample_set_3& S = *work;  // in spatial order: the loops run in it
-      // The fallback's scale and the noise first: the automatic t1 follows the noise.
-      select_fallback();
+      // The fallback's scale and the noise first: the automatic t1 follows the noise. The
+      // selection's share of the progress is predicted before t1 and t_f are known, and kept.
+      const NLPSS::internal::Stage_callbacks before(cb, predicted_stage_costs());
+      select_fallback(before[select_stage]);
       widen_coarse_cells();
       fallback_over_cells();
       if (!prm.t1)
@@ -498,7 +504,7 @@ private:
       fine_over_cells();  // after the fallback, which was chosen among scales of fits over the samples
       exclusion = prm.exclusion_radius ? prm.exclusion_radius->resolve(S.average_spacing())
                                        : fine.scale() + patches.side() / std::sqrt(2.0);
-      const NLPSS::internal::Stage_callbacks stage(cb, predicted_stage_costs());
+      const NLPSS::internal::Stage_callbacks stage(cb, predicted_stage_costs(before.end(select_stage)));
       if (!stage.done(select_stage)) throw NLPSS::Operation_cancelled();
       const bool ok = NLPSS::internal::parallel_for<ConcurrencyTag>(
           N,
@@ -598,7 +604,8 @@ private:
     // ones O(N^2 P). Known miss: on noise-free input the clustered sums are 4-8x cheaper than
     // predicted (every patch alike: whole nodes).
     enum Stage { select_stage, coarse_stage, first_sum_stage, final_sum_stage, blend_stage, normal_stage, stage_count };
-    std::vector<double> predicted_stage_costs() const
+    // With `select_share` in (0, 1), the selection's cost is set to that share of the total.
+    std::vector<double> predicted_stage_costs(double select_share = 0) const
     {
       const double n = double(N), p = double(P), sp = work->average_spacing();
       const double t1 = fine.scale() / sp, tf = fallback.scale() / sp;
@@ -611,12 +618,19 @@ private:
         return per_sample * n;
       };
       std::vector<double> c(stage_count);
-      c[select_stage] = 3e5 + 4 * n;
+      // select_local_scale() scores a fixed number of queries at scales in spacings: about
+      // constant in N but for the normals of all samples (doc/benchmarks.md, twenty-fifth run).
+      c[select_stage] = 1.7e6 + 4 * n;
       c[coarse_stage] = n * (7 + 0.031 * p * t1 * t1);
       c[first_sum_stage] = prm.two_stage ? sum_cost(14 + 0.56 * p, 5.3e-4) : 0.0;
       c[final_sum_stage] = sum_cost(7 + 0.44 * p, 2.0e-4);
       c[blend_stage] = alpha > 0 ? n * (1 + 0.07 * tf * tf) : 0.1 * n;
       c[normal_stage] = n;
+      if (select_share > 0 && select_share < 1) {
+        double rest = 0;
+        for (std::size_t k = select_stage + 1; k < c.size(); ++k) rest += c[k];
+        c[select_stage] = select_share / (1 - select_share) * rest;
+      }
       return c;
     }
 
@@ -634,35 +648,29 @@ private:
       return (prm.two_stage ? stage2 : stage1)->sum(q, c, sample);
     }
 
-    // The fallback's scale: given, or chosen by cross-validation among 2 to 22.6 average
-    // spacings (ratio sqrt 2) on about 4000 samples, their footprints on S_t0.
-    void select_fallback()
+    // The fallback's scale: select_local_scale()'s choice among 2 to 22.6 average spacings
+    // (ratio sqrt 2), the automatic local model, or the given scale scored by it. Its queries'
+    // footprints are on the local model, not on S_t0: over S_t0's (until the twenty-fifth run
+    // of doc/benchmarks.md) the choice and the noise estimate followed t0 where S_t0 blurs thin
+    // parts (the elephant at 1 %, t0 = 9 / 15 / 22 / 32 s: t_f 7.0 / 4.5 / 5.2 / 7.2 s, the
+    // noise estimate 1.0 / 1.2 / 1.8 / 2.4 sigma, RMS 0.00340 / 0.00419 / 0.00430 / 0.00310;
+    // with the local model's t_f = 7.0 s and noise 1.04 sigma at every t0: 0.00340 / 0.00308 /
+    // 0.00315 / 0.00318).
+    void select_fallback(const NLPSS::internal::Callback& cb)
     {
       const PSS_sample_set_3& S = *work;
       std::vector<double> candidates;
       if (prm.fallback_scale) {
         candidates.push_back(prm.fallback_scale->resolve(S.average_spacing()));
       } else {
-        candidates = NLPSS::internal::candidate_scales(S.average_spacing(), 23);
+        candidates = NLPSS::internal::candidate_scales(S.average_spacing(), largest_fallback_candidate);
       }
-      const std::vector<std::size_t> queries = spread_samples(4000);
-      NLPSS::internal::Independent_normals normals;
-      normals.build<ConcurrencyTag>(S, 18);
-      // The queries' footprints Pi^t0(p_i), computed as the construction computes them.
-      std::vector<Vector3> qb(queries.size()), qn(queries.size());
-      NLPSS::internal::parallel_for<ConcurrencyTag>(queries.size(), [&](std::size_t a) {
-        const Coarse_pool pooled(*this, S.point(queries[a]));
-        const NLPSS::PSS_projection c = coarse.project(S.point(queries[a]));
-        qb[a] = c.point;
-        qn[a] = c.normal;
-      });
-      fallback_selection = NLPSS::internal::select_scale<ConcurrencyTag>(fine, candidates, queries, qb, qn, normals,
-                                                                          normals.without_each<ConcurrencyTag>(queries));
-      fallback_selection.pilot_scale = coarse.scale();
-      const double tf = fallback_selection.scale;
-      fallback = fine.at_scale(NLPSS::Length::absolute(tf));
+      fallback_selection = NLPSS::select_local_scale<ConcurrencyTag>(fine, candidates, fallback_queries, cb);
+      fallback = fine.at_scale(NLPSS::Length::absolute(fallback_selection.scale));
       fallback.set_projection_tolerance(projection_tolerance * fallback.scale());
     }
+    static constexpr double largest_fallback_candidate = 23;
+    static constexpr std::size_t fallback_queries = 4000;
 
     // The fallback over cell representatives (after widen_coarse_cells(): in proportion to S_t0's).
     void fallback_over_cells()

@@ -818,7 +818,7 @@ TEST(NLPSS, ProgressIsOneNonDecreasingBar)
   const Point_list pts = sample(make_shape("sphere"), 3000, 0.01, 2);
   auto check = [](const std::vector<double>& f, const char* what) {
     ASSERT_GT(f.size(), 10u) << what;
-    EXPECT_LT(f.front(), 0.9) << what;  // the scale selection's share: 51 % at 3000 samples, as measured
+    EXPECT_LT(f.front(), 0.9) << what;  // reported from within the scale selection, not only after it
     EXPECT_TRUE(std::is_sorted(f.begin(), f.end())) << what;
     EXPECT_EQ(f.back(), 1.0) << what;
     EXPECT_EQ(std::count(f.begin(), f.end(), 1.0), 1) << what;

@@ -262,6 +262,25 @@ inline std::vector<double> candidate_scales(double spacing, double largest)
   return c;
 }
 
+// The pilot surface of select_local_scale() at scale t: the model over cell representatives of
+// side t / 7.5 (the coarse surface's default proportion, `Parameters::default_coarse_cells_per_t0`),
+// where a cell is at least a spacing and 64 of them remain, else over the samples. The pilot
+// only places the footprints; over cells its projections fit about 50 times fewer neighbours.
+template <class LocalModel>
+LocalModel pilot_surface(const LocalModel& model, double t)
+{
+  const PSS_sample_set_3& S = model.samples();
+  const double cell = t / Parameters::default_coarse_cells_per_t0;
+  if (cell >= S.average_spacing()) {
+    try {
+      auto reps = PSS_sample_set_3::cell_representatives(S, cell);
+      if (reps->size() >= 64) return model.over(std::move(reps), t);
+    } catch (const Invalid_point_set&) {
+    }
+  }
+  return model.at_scale(Length::absolute(t));
+}
+
 } // namespace internal
 
 /// The footprints' scale of `select_local_scale()`'s last pass, as a multiple of the first
@@ -309,6 +328,10 @@ passes:
   the lowest score squared. The leave-one-out score alone misses the h^2 sigma^2, largest at
   small scales, and chose below the best scale in most cases.
 
+Each pilot is the model over cell representatives of a seventh and a half of its scale (as the
+NLPSS's coarse surface is): it only places the footprints, and over cells its projections fit
+about 50 times fewer neighbours.
+
 Where the scores are flat near their minimum, 4000 queries leave the choice to their noise; the
 last pass pays for more queries only near the minimum. The result is the last pass's selection
 (`Scale_selection::scores` are its candidates, with `Scale_score::self_influence` and
@@ -348,7 +371,7 @@ Scale_selection select_local_scale(const LocalModel& model, std::vector<double> 
   auto select_over_pilot = [&](double pilot_scale, const std::vector<double>& tried, const std::vector<std::size_t>& q,
                                const std::vector<internal::Independent_normals::Overrides>& left_out, std::size_t stage,
                                bool in_sample) {
-    const LocalModel pilot = model.at_scale(Length::absolute(pilot_scale));
+    const LocalModel pilot = pilot_surface(model, pilot_scale);
     std::vector<Vector3> base(q.size()), base_n(q.size());
     const bool done = internal::parallel_for<ConcurrencyTag>(q.size(), [&](std::size_t a) {
       const PSS_projection c = pilot.project(S.point(q[a]));

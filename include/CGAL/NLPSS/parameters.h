@@ -134,8 +134,9 @@ struct Parameters
   /// perfectly similar patches each): lambda = W / (W + alpha M). 0 disables the fallback
   /// (the non-local mean alone, S_t0 where nothing is similar).
   double alpha = 1.0;
-  /// Scale t_f of the fallback local model. Default: chosen by cross-validation
-  /// (`Scale_selection`), about t1 or less on clean input and larger on noisy input.
+  /// Scale t_f of the fallback local model. Default: the local model's automatic scale
+  /// (`select_local_scale()`, candidates up to 22.6 s), about t1 or less on clean input and
+  /// larger on noisy input. Given, it is only scored (the noise estimate).
   std::optional<Length> fallback_scale;
   /// The rotation of the patches about the normal (eq.\ 7).
   Orientation orientation = Orientation::structure_tensor;
