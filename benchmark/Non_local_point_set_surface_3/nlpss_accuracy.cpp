@@ -10,7 +10,10 @@
 //   case,method,role,params,rms,p95,normal_deg,seconds,rms_edges
 // After every row of a method run the comment `# peak_kib,METHOD,PARAMS,KIB`: the process's
 // peak resident memory during that run without the ground truth (Linux; the truth's AABB tree
-// is built for the first evaluation, and its share is not counted), 0 where not measured.
+// is built for the first evaluation, and its share is not counted), 0 where not measured;
+// then, with noise, `# stray_pc,METHOD,PARAMS,PERCENT`: the share of the output samples
+// farther than 6 sigma (key stray=K: K sigma) from the clean point they were drawn at (moved
+// onto another part).
 // role: input (the noisy samples), sweep (one setting of a sweep), best (the best sweep
 // setting by RMS, or the single run of a method without sweep). Distances are absolute (the
 // case name gives the bbox diagonal); normal_deg is the mean unoriented angle between the
@@ -114,7 +117,15 @@ std::vector<double> number_list(const std::string& s)
   return v;
 }
 
-struct Metrics { double rms = 0, p95 = 0, normal_deg = 0, rms_edges = -1; };
+struct Metrics { double rms = 0, p95 = 0, normal_deg = 0, rms_edges = -1, stray_pc = -1; };
+
+// The clean points the samples were drawn at, and the distance from its clean point beyond
+// which an output sample counts as stray (6 sigma: a correct filter leaves a sample's
+// tangential noise, beyond 6 sigma in 1.5e-8 of the samples). A sample moved onto another
+// part of the surface (the far side of a thin part that a coarse surface merged) is near the
+// truth, so the RMS does not see it; the distribution of the output does.
+std::vector<Point> origins;
+double stray_radius = 0;
 
 // The facade's edge zone: the input samples within 0.2 window widths (in the wall's plane) of
 // a window's outline, recess walls included (empty mask for the other shapes).
@@ -143,6 +154,11 @@ Metrics evaluate(const Ground_truth* gt, const Point_list& pts)
   r.rms = std::sqrt(s / d.size());
   if (ne) r.rms_edges = std::sqrt(se / ne);
   r.normal_deg = sa / d.size();
+  if (origins.size() == pts.size() && stray_radius > 0) {
+    std::size_t stray = 0;
+    for (std::size_t i = 0; i < pts.size(); ++i) stray += CGAL::squared_distance(pts[i].first, origins[i]) > stray_radius * stray_radius;
+    r.stray_pc = 100.0 * double(stray) / double(pts.size());
+  }
   std::sort(d.begin(), d.end());
   r.p95 = d[std::size_t(0.95 * (d.size() - 1))];
   return r;
@@ -189,6 +205,7 @@ struct Report
     std::printf("%s,%s,%s,%s,%.6g,%.6g,%.4g,%.4g,%s\n", case_name.c_str(), r.method.c_str(), role.c_str(), r.params.c_str(),
                 r.m.rms, r.m.p95, r.m.normal_deg, r.seconds, r.m.rms_edges < 0 ? "" : fmt("%.6g", r.m.rms_edges).c_str());
     if (role != "input") std::printf("# peak_kib,%s,%s,%ld\n", r.method.c_str(), r.params.c_str(), r.peak_kib);
+    if (r.m.stray_pc >= 0) std::printf("# stray_pc,%s,%s,%.4g\n", r.method.c_str(), r.params.c_str(), r.m.stray_pc);
     std::fflush(stdout);
   }
   // Prints the sweep lines, then the best by RMS.
@@ -255,7 +272,8 @@ static int run(int argc, char** argv)
   }
   const double diag = bbox_diagonal(mesh), density = num("density", 1);
   const Point_list pts = sample(mesh, N, sigma_pc / 100 * diag, std::uint64_t(num("seed", 1)),
-                                kv.count("exact_normals") ? Normals::exact : Normals::estimated, density);
+                                kv.count("exact_normals") ? Normals::exact : Normals::estimated, density, &origins);
+  stray_radius = num("stray", 6) * sigma_pc / 100 * diag;
   const auto samples = std::make_shared<const CGAL::PSS_sample_set_3>(pts, np());
   Report rep;
   rep.case_name = mesh.name + ";N=" + std::to_string(N) + ";sigma=" + fmt("%g", sigma_pc) +

@@ -205,8 +205,7 @@ public:
     r.flags = e.flags;
     r.iterations = 1;
     if (e.confidence < 1) {
-      // Started at the base point, as in the construction (2.7 iterations instead of 3.2).
-      const NLPSS::PSS_projection f = m->fallback.project(x, &e.base_point);
+      const NLPSS::PSS_projection f = m->fallback.project(x);  // from x, as in the construction
       r.point = e.confidence * r.point + (1 - e.confidence) * f.point;
       r.flags |= f.flags;
     }
@@ -376,6 +375,15 @@ private:
     {
       return initial_coarse_cell(prm, work->average_spacing()) * (scale / coarse.scale());
     }
+    // The cell representatives of side `cell` that a surface is fitted over, or null (then
+    // over the samples).
+    static std::shared_ptr<const PSS_sample_set_3> usable_cells(const PSS_sample_set_3& S, double cell,
+                                                                std::vector<std::uint32_t>* cell_of = nullptr,
+                                                                std::vector<Vector3>* normal_sums = nullptr)
+    {
+      return PSS_sample_set_3::cell_representatives_if_usable(S, cell, NLPSS::internal::min_cell_representatives, cell_of,
+                                                               normal_sums);
+    }
     // The samples S_t0 is fitted to: the representatives of cells of side `cell`, or the samples
     // themselves if the cells are 0 or too few representatives remain.
     static std::shared_ptr<const PSS_sample_set_3> coarse_samples(const std::shared_ptr<const PSS_sample_set_3>& s,
@@ -383,15 +391,8 @@ private:
                                                                   std::vector<std::uint32_t>& cell_of,
                                                                   std::vector<Vector3>& normal_sums)
     {
-      if (!(cell > 0)) return s;
-      try {
-        auto r = PSS_sample_set_3::cell_representatives(*s, cell, &cell_of, &normal_sums);
-        if (r->size() >= 64) return r;
-      } catch (const NLPSS::Invalid_point_set&) {
-      }
-      cell_of.clear();
-      normal_sums.clear();
-      return s;
+      auto r = usable_cells(*s, cell, &cell_of, &normal_sums);
+      return r ? r : s;
     }
     // Sample i (of `work`) left out of the fits of the calling thread: of those over the
     // samples, and of those of S_t0 and S_t1 over cell representatives (its cell without it:
@@ -573,7 +574,14 @@ private:
             result_n[i] = base_n[i];
             fb_value[i] = 0;
             if (lambda[i] < 1) {
-              const NLPSS::PSS_projection f = fallback.project(S.point(i), &base[i]);
+              // Started at the sample, not at the base point: where S_t0 merges parts that lie
+              // close together (thin parts of the elephant at t0 = 22 s) the base point can be
+              // nearer another part, and a projection started there converged onto it: 1.4 % of
+              // the elephant's samples at 50k and sigma 1 % (0.37 % at 0.5 %) ended farther than
+              // 6 sigma from the point they were drawn at (the local model: 0.008 %), which the
+              // RMS to the truth does not see (doc/benchmarks.md, twenty-sixth run). The base
+              // start saved 0.5 iterations per projection, not measurable in the build's time.
+              const NLPSS::PSS_projection f = fallback.project(S.point(i));
               fb_value[i] = (S.point(i) - f.point).dot(f.normal);
               result[i] = lambda[i] * result[i] + (1 - lambda[i]) * f.point;
               result_n[i] = blend_normals(lambda[i], base_n[i], f.normal);
@@ -689,13 +697,8 @@ private:
       // sphere). (sigma_sample, the residual to S_t1, is 2.4-6 times smaller than the noise.)
       const double sp = S.average_spacing();
       const double cell = (std::min)(cell_side(tf), 2 * fallback_selection.prediction_rms);
-      if (!cell_of.empty() && cell >= sp) {
-        try {
-          auto reps = PSS_sample_set_3::cell_representatives(S, cell);
-          if (reps->size() >= 64) fallback = fine.over(reps, tf);
-        } catch (const NLPSS::Invalid_point_set&) {
-        }
-      }
+      if (!cell_of.empty() && cell >= sp)
+        if (auto reps = usable_cells(S, cell)) fallback = fine.over(reps, tf);
       fallback.set_projection_tolerance(projection_tolerance * fallback.scale());
     }
 
@@ -752,31 +755,24 @@ private:
       const double sp = S.average_spacing(), t1 = fine.scale();
       const double cell = fine_cell_factor * initial_cell_side(t1);
       if (cell_of.empty() || !(cell >= 0.5 * sp)) return;
-      try {
-        auto reps = PSS_sample_set_3::cell_representatives(S, cell, &fine_cell_of, &fine_cell_normal_sum);
-        if (reps->size() >= 64 && 4 * reps->size() <= 3 * S.size()) {
-          fine = fine.over(reps, t1);
-          const double wide = fine_cell_noise_factor * fallback_selection.prediction_rms;
-          if (!prm.coarse_cell && wide > cell) {
-            try {  // on failure (too few representatives) the first cells stay
-              std::vector<std::uint32_t> co;
-              std::vector<Vector3> sums;
-              auto wide_reps = PSS_sample_set_3::cell_representatives(S, wide, &co, &sums);
-              if (wide_reps->size() >= 64) {
-                fine_for_noise.emplace(fine);
-                fine = fine.over(wide_reps, t1);
-                fine_cell_of.swap(co);
-                fine_cell_normal_sum.swap(sums);
-              }
-            } catch (const NLPSS::Invalid_point_set&) {
-            }
-          }
-          return;
-        }
-      } catch (const NLPSS::Invalid_point_set&) {
+      auto reps = usable_cells(S, cell, &fine_cell_of, &fine_cell_normal_sum);
+      if (!reps || 4 * reps->size() > 3 * S.size()) {
+        fine_cell_of.clear();
+        fine_cell_normal_sum.clear();
+        return;
       }
-      fine_cell_of.clear();
-      fine_cell_normal_sum.clear();
+      fine = fine.over(reps, t1);
+      const double wide = fine_cell_noise_factor * fallback_selection.prediction_rms;
+      if (prm.coarse_cell || !(wide > cell)) return;
+      std::vector<std::uint32_t> co;
+      std::vector<Vector3> sums;
+      // Where the wider cells are too few, the first ones stay.
+      if (auto wide_reps = usable_cells(S, wide, &co, &sums)) {
+        fine_for_noise.emplace(fine);
+        fine = fine.over(wide_reps, t1);
+        fine_cell_of.swap(co);
+        fine_cell_normal_sum.swap(sums);
+      }
     }
     static constexpr double fine_cell_factor = 2;
     static constexpr double fine_cell_noise_factor = 1.5;

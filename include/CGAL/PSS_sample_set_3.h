@@ -227,6 +227,33 @@ public:
     return r;
   }
 
+  /*!
+  `cell_representatives()` where they can stand for `S`: at least `min_count` of them, not
+  degenerate (all on a line, which the construction rejects); null otherwise, with `cell_of`
+  and `normal_sums` cleared. Where a surface over the representatives is an optimisation, its
+  fallback is the surface over `S` itself.
+  */
+  static std::shared_ptr<const PSS_sample_set_3> cell_representatives_if_usable(const PSS_sample_set_3& S, double cell,
+                                                                                std::size_t min_count,
+                                                                                std::vector<std::uint32_t>* cell_of = nullptr,
+                                                                                std::vector<Vector3>* normal_sums = nullptr)
+  {
+    std::shared_ptr<const PSS_sample_set_3> r;
+    if (cell > 0 && std::isfinite(cell)) {
+      try {
+        r = cell_representatives(S, cell, cell_of, normal_sums);
+        if (r->size() < min_count) r.reset();
+      } catch (const NLPSS::Invalid_point_set&) {
+        r.reset();
+      }
+    }
+    if (!r) {
+      if (cell_of) cell_of->clear();
+      if (normal_sums) normal_sums->clear();
+    }
+    return r;
+  }
+
   /// Builds a sample set whose samples carry masses (see `cell_representatives()`).
   PSS_sample_set_3(std::vector<Vector3> points, std::vector<Vector3> normals, std::vector<double> masses)
   {

@@ -268,12 +268,7 @@ private:
       if (!(cf > 0) || !std::isfinite(cf)) throw NLPSS::Invalid_parameter("data_radius_factor must be positive");
       if (!(t0 > 0)) throw NLPSS::Invalid_parameter("the surface's reference scale must be positive");
       closing = 0.5 * samples().bbox_diagonal() + (c + 1) * t0;
-      try {
-        cells = PSS_sample_set_3::cell_representatives(samples(), cell_per_t0 * t0);
-        if (cells->size() < min_cells) cells.reset();
-      } catch (const NLPSS::Invalid_point_set&) {  // e.g. every representative on one line
-        cells.reset();
-      }
+      cells = PSS_sample_set_3::cell_representatives_if_usable(samples(), cell_per_t0 * t0, min_cells);
     }
     // Cubes of t0 / 2: d(x) within 0.87 t0 of the distance to the samples, and a search from
     // far away (the meshers evaluate f inside the shape, where every sample is about as far)

@@ -140,7 +140,7 @@ TEST(NLPSS, NoiseFreePlaneGivesZero)
 
 // The paper's claim (ii): with a huge alpha the NLPSS is its local model at the fallback
 // scale, at the samples and away from them (its projection started, as NLPSS starts it, at
-// the base point); with alpha = 0 it is the non-local mean alone.
+// the point projected); with alpha = 0 it is the non-local mean alone.
 TEST(NLPSS, HugeAlphaGivesTheLocalModelAndZeroTheNonLocalMean)
 {
   const Mesh mesh = make_shape("bumpy_sphere");
@@ -153,14 +153,10 @@ TEST(NLPSS, HugeAlphaGivesTheLocalModelAndZeroTheNonLocalMean)
   const double sp = samples->average_spacing();
   for (std::size_t i = 0; i < samples->size(); i += 97) {
     EXPECT_LT(s.confidence(i), 1e-6);
-    const Vector3 b = s.base_point(i);
-    EXPECT_LT((s.project_sample(i).point - f.project(samples->point(i), &b).point).norm(), 1e-6 * sp);
+    EXPECT_LT((s.project_sample(i).point - f.project(samples->point(i)).point).norm(), 1e-6 * sp);
     const Vector3 x = samples->point(i) + 0.7 * sp * samples->normal(i);
     EXPECT_NEAR(s.evaluate(x).value, f.evaluate(x).value, 1e-6 * sp);
-    const Vector3 bx = s.evaluate_non_local(x).base_point;
-    EXPECT_LT((s.project(x).point - f.project(x, &bx).point).norm(), 1e-6 * sp);
-    // From x itself the projection ends within its tolerance (1e-3 t_f per step) of that.
-    EXPECT_LT((s.project(x).point - f.project(x).point).norm(), 1e-2 * f.scale());
+    EXPECT_LT((s.project(x).point - f.project(x).point).norm(), 1e-6 * sp);
   }
   prm.alpha = 0;
   NLPSS z(samples, prm);
@@ -196,6 +192,37 @@ TEST(NLPSS, FallbackOverCellsIsAsAccurateAsOverTheSamples)
   EXPECT_LT(with_cells, 0.7 * gt.errors(pts).rms);
 }
 
+// No sample moves onto another part of the surface. CGAL's elephant, 10 000 samples at sigma
+// 1 %: S_t0 at the default 22 s merges thin parts that lie close together, and the fallback's
+// projections started at Pi^t0(p_i) converged onto the other part for 0.44 % of the samples
+// (farther than 6 sigma from the points they were drawn at, where a correct filter leaves
+// about 1e-8 of them; 1.4 % at 50k); the RMS to the truth hardly sees it, those samples are
+// on the surface. Started at the sample: 0.04 %, as APSS at its best scale (started there
+// where Pi^t0(p_i) is farther than 3 sigma from it: 0.14 %). The public projection of a sample
+// gives the same.
+TEST(NLPSS, NoSampleMovesOntoAnotherPart)
+{
+  Mesh mesh;
+  if (!load_mesh(std::string(NLPSS_SHARED_DATA) + "/cgal/meshes/elephant.off", mesh)) GTEST_SKIP() << "no elephant.off";
+  const double sigma = 0.01 * bbox_diagonal(mesh);
+  std::vector<Point> clean;
+  const Point_list pts = sample(mesh, 10000, sigma, 1, Normals::estimated, 1.0, &clean);
+  const NLPSS s(make_samples(pts), Parameters());
+  const std::vector<Vector3> out = filtered(s);
+  std::size_t stray = 0, stray_public = 0;
+  auto far = [&](const Vector3& p, std::size_t i) {
+    return (p - Vector3(clean[i].x(), clean[i].y(), clean[i].z())).norm() > 6 * sigma;
+  };
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    stray += far(out[i], i);
+    if (i % 10 == 0) stray_public += far(s.project(s.samples().point(i)).point, i);
+  }
+  std::printf("elephant 1 %%: %zu of %zu samples moved farther than 6 sigma (of every 10th by project(): %zu)\n", stray,
+              out.size(), stray_public);
+  EXPECT_LE(stray, out.size() / 1000);
+  EXPECT_LE(stray_public, out.size() / 10000 + 1);
+}
+
 // The fallback scale: small where the local model fits the clean samples to the precision of
 // their sampling, larger with noise; a given scale is used as it is.
 TEST(NLPSS, FallbackScaleIsCrossValidated)
@@ -210,7 +237,9 @@ TEST(NLPSS, FallbackScaleIsCrossValidated)
     const auto& sel = s.fallback_scale_selection();
     EXPECT_EQ(sel.scale, s.fallback_surface().scale());
     EXPECT_EQ(sel.automatic, !given);
-    EXPECT_GE(sel.queries, 3000u);
+    // 4000 queries, in the last pass of the automatic choice 3 times as many (an integer
+    // stride once made them all 20 000 samples).
+    EXPECT_EQ(sel.queries, given ? 4000u : 12000u);
     std::printf("sigma %.2f %%: fallback scale %.3g s (cv rms %.3g)\n", 100 * sigma, sel.scale / samples->average_spacing(),
                 sel.prediction_rms);
     return sel.scale / samples->average_spacing();

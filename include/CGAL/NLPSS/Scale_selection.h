@@ -232,17 +232,23 @@ Scale_selection select_scale(const LocalModel& model, const std::vector<double>&
   return sel;
 }
 
-// A deterministic subsample of about `count` sample indices (every stride-th sample).
+// min(count, N) sample indices, evenly spread over [0, N).
 inline std::vector<std::size_t> query_samples(std::size_t N, std::size_t count)
 {
+  // The middle of each of `count` equal parts of [0, N), all of them if count >= N: an integer
+  // stride took every sample for N < 2 count (20k samples scored 20 000 queries for 12 000).
   std::vector<std::size_t> q;
-  const std::size_t stride = (std::max<std::size_t>)(1, N / (std::max<std::size_t>)(1, count));
-  for (std::size_t i = stride / 2; i < N; i += stride) q.push_back(i);
+  if (count >= N) {
+    for (std::size_t i = 0; i < N; ++i) q.push_back(i);
+    return q;
+  }
+  for (std::uint64_t k = 0; k < count; ++k) q.push_back(std::size_t((2 * k + 1) * N / (2 * std::uint64_t(count))));
   return q;
 }
 
-// About `count` samples of S, every k-th by distance to the centroid: spread over the surface,
-// and the same samples for a rotated, scaled, translated or reordered copy of the input.
+// min(count, N) samples of S, evenly spread in the order of their distance to the centroid:
+// spread over the surface, and the same samples for a rotated, scaled, translated or
+// reordered copy of the input.
 inline std::vector<std::size_t> spread_samples(const PSS_sample_set_3& S, std::size_t count)
 {
   const std::size_t N = S.size();
@@ -262,22 +268,22 @@ inline std::vector<double> candidate_scales(double spacing, double largest)
   return c;
 }
 
+// The fewest cell representatives that a surface is fitted over (else over the samples).
+constexpr std::size_t min_cell_representatives = 64;
+
 // The pilot surface of select_local_scale() at scale t: the model over cell representatives of
 // side t / 7.5 (the coarse surface's default proportion, `Parameters::default_coarse_cells_per_t0`),
-// where a cell is at least a spacing and 64 of them remain, else over the samples. The pilot
-// only places the footprints; over cells its projections fit about 50 times fewer neighbours.
+// where a cell is at least a spacing and `min_cell_representatives` remain, else over the
+// samples. The pilot only places the footprints; over cells its projections fit about 50 times
+// fewer neighbours.
 template <class LocalModel>
 LocalModel pilot_surface(const LocalModel& model, double t)
 {
   const PSS_sample_set_3& S = model.samples();
   const double cell = t / Parameters::default_coarse_cells_per_t0;
-  if (cell >= S.average_spacing()) {
-    try {
-      auto reps = PSS_sample_set_3::cell_representatives(S, cell);
-      if (reps->size() >= 64) return model.over(std::move(reps), t);
-    } catch (const Invalid_point_set&) {
-    }
-  }
+  if (cell >= S.average_spacing())
+    if (auto reps = PSS_sample_set_3::cell_representatives_if_usable(S, cell, min_cell_representatives))
+      return model.over(std::move(reps), t);
   return model.at_scale(Length::absolute(t));
 }
 

@@ -285,6 +285,8 @@ inline Mesh make_shape(const std::string& name)
       return 1 + 0.18 * d.x() * d.y() + 0.12 * std::sin(2.0 * d.z() + 0.5) * d.x() + 0.1 * d.z() * d.z();
     });
   if (name == "torus") return torus_mesh(name, 384, 192, 1.0, [](double, double) { return 0.4; });
+  // A tube thinner than the default coarse scale (a handle, a leg, a trunk).
+  if (name == "thin_torus") return torus_mesh(name, 768, 48, 1.0, [](double, double) { return 0.06; });
   if (name == "ridged_torus")
     return torus_mesh(name, 1536, 256, 1.0, [](double u, double) { return 0.4 + 0.025 * std::cos(36 * u); });
   if (name == "studded_plane")
@@ -395,9 +397,12 @@ enum class Normals { exact, estimated };
 /// with probability rising linearly from 1 / density_ratio to 1 along the x axis of the
 /// bounding box (rejection sampling), so the density varies density_ratio : 1 across the
 /// shape. The default 1 draws exactly the same samples as before the option existed.
+/// If given, `clean` gets the point of the true surface each sample was drawn at.
 inline Point_list sample(const Mesh& m, std::size_t n, double sigma, std::uint64_t seed,
-                         Normals normals = Normals::estimated, double density_ratio = 1.0)
+                         Normals normals = Normals::estimated, double density_ratio = 1.0,
+                         std::vector<Point>* clean = nullptr)
 {
+  if (clean) clean->clear();
   double xmin = 0, xmax = 0;
   if (density_ratio > 1 && !m.vertices.empty()) {
     xmin = xmax = m.vertices.front().x();
@@ -429,6 +434,7 @@ inline Point_list sample(const Mesh& m, std::size_t n, double sigma, std::uint64
       if (rng.uniform() >= 1 / density_ratio + (1 - 1 / density_ratio) * u) { --i; continue; }
     }
     const Vector nt = fn[(std::min)(f, m.faces.size() - 1)];
+    if (clean) clean->push_back(p);
     if (sigma > 0) p = p + Vector(sigma * rng.gaussian(), sigma * rng.gaussian(), sigma * rng.gaussian());
     out.emplace_back(p, nt);
     truth.push_back(nt);
