@@ -43,6 +43,25 @@ if os.path.exists(acc_path):
         else:
             sweeps[(r["case"], r["method"])].append(r)
 
+# The share (%) of a row's output samples farther than 6 sigma from the points they were drawn
+# at: moved onto another part of the surface, which the distance to the truth does not see
+# (nlpss_accuracy's `# stray_pc,METHOD,PARAMS,PERCENT` lines, in accuracy.log after each row).
+stray = {}
+log_path = f"{out}/accuracy.log"
+if os.path.exists(log_path):
+    case = None
+    for line in open(log_path):
+        if line.startswith("# ") and ": bbox diagonal" in line:
+            case = line[2:line.index(": bbox diagonal")]
+        elif line.startswith("# stray_pc,") and case:
+            f = line.strip().split(",")
+            stray[(case, f[1], ",".join(f[2:-1]))] = float(f[-1])
+
+
+def stray_cell(case, r):
+    v = stray.get((case, r["method"], r["params"])) if r else None
+    return "" if v is None else f"{v:.3f}"
+
 
 def parse(case):
     f = case.split(";")
@@ -125,8 +144,8 @@ if cases:
     # tables
     lines.append(f"### NLPSS against the best local method ({N} samples; errors in % of the bbox diagonal)\n")
     lines.append("| case | noisy RMS | best local method | its RMS / p95 / normal | NLPSS defaults RMS / p95 / normal | ratio | "
-                 "NLPSS best t0: RMS | ratio | NLPSS paper RMS | ratio | two-step RMS | ratio |")
-    lines.append("|---|---|---|---|---|---|---|---|---|---|---|---|")
+                 "NLPSS best t0: RMS | ratio | NLPSS paper RMS | ratio | two-step RMS | ratio | stray % (best local / NLPSS) |")
+    lines.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for k, c in cases.items():
         shape, n, sigma, sampling = parse(k)
         b = best_local(c)
@@ -150,7 +169,8 @@ if cases:
             f"| {pc(b, d):.3f} / {pc(b, d, 'p95'):.3f} / {b['normal_deg']:.1f} deg "
             + (f"| {'**' if win else ''}{pc(nl, d):.3f}{'**' if win else ''} / {pc(nl, d, 'p95'):.3f} / {nl['normal_deg']:.1f} deg "
                f"| {nl['rms'] / b['rms']:.2f} " if nl else "| | ")
-            + ratio_cells(c.get("nlbest"), True) + ratio_cells(c.get("paper")) + ratio_cells(c.get("twostep"), True) + "|")
+            + ratio_cells(c.get("nlbest"), True) + ratio_cells(c.get("paper")) + ratio_cells(c.get("twostep"), True)
+            + f"| {stray_cell(k, b)} / {stray_cell(k, nl)} |")
     lines.append("")
     if any("apss_auto" in c for c in cases.values()):
         # Automatic against automatic: what a user gets without a ground truth to tune on.
