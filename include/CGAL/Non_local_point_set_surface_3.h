@@ -580,7 +580,8 @@ private:
               // the elephant's samples at 50k and sigma 1 % (0.37 % at 0.5 %) ended farther than
               // 6 sigma from the point they were drawn at (the local model: 0.008 %), which the
               // RMS to the truth does not see (doc/benchmarks.md, twenty-sixth run). The base
-              // start saved 0.5 iterations per projection, not measurable in the build's time.
+              // start saved 0.5 iterations per projection: the 413k construction takes 5.4 %
+              // longer (48.6 -> 51.2 s); at 50k the difference is not measurable.
               const NLPSS::PSS_projection f = fallback.project(S.point(i));
               fb_value[i] = (S.point(i) - f.point).dot(f.normal);
               result[i] = lambda[i] * result[i] + (1 - lambda[i]) * f.point;

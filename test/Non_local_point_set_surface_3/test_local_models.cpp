@@ -394,6 +394,53 @@ TEST(SampleSet, SpacingIsCGALsAverageSpacing)
   EXPECT_DOUBLE_EQ(c.samples->average_spacing(), CGAL::compute_average_spacing<CGAL::Sequential_tag>(p, 6));
 }
 
+// The usable cell representatives: those of cell_representatives() where at least min_count
+// remain and they are not degenerate; null (and the per-sample outputs cleared) for a zero,
+// negative, NaN or infinite cell, too few cells, or cells all on one line.
+TEST(SampleSet, UsableCellRepresentativesOrNull)
+{
+  using Set = CGAL::PSS_sample_set_3;
+  const auto s = make_samples(sphere_samples(1, 2000));
+  const double cell = 3 * s->average_spacing();
+  std::vector<std::uint32_t> of;
+  std::vector<Vector3> sums;
+  const auto r = Set::cell_representatives_if_usable(*s, cell, 64, &of, &sums);
+  ASSERT_TRUE(r);
+  const auto ref = Set::cell_representatives(*s, cell);
+  ASSERT_EQ(r->size(), ref->size());
+  for (std::size_t i = 0; i < r->size(); ++i) EXPECT_EQ(r->point(i), ref->point(i));
+  EXPECT_EQ(of.size(), s->size());
+  EXPECT_EQ(sums.size(), r->size());
+  for (const double bad : {0.0, -cell, std::nan(""), std::numeric_limits<double>::infinity()}) {
+    EXPECT_FALSE(Set::cell_representatives_if_usable(*s, bad, 64, &of, &sums));
+    EXPECT_TRUE(of.empty() && sums.empty());
+  }
+  EXPECT_FALSE(Set::cell_representatives_if_usable(*s, cell, r->size() + 1, &of, &sums));
+  EXPECT_TRUE(of.empty() && sums.empty());
+  // Two parallel lines of samples, cells wider than their gap: every representative on one line.
+  Point_list lines;
+  for (int i = 0; i < 200; ++i) lines.emplace_back(Point(0.01 * i, 0, 0), Vector(0, 0, 1));
+  for (int i = 0; i < 200; ++i) lines.emplace_back(Point(0.01 * i, 0.001, 0), Vector(0, 0, 1));
+  EXPECT_FALSE(Set::cell_representatives_if_usable(*make_samples(lines), 0.05, 1, &of, &sums));
+  EXPECT_TRUE(of.empty() && sums.empty());
+}
+
+// The selection's query samples: exactly min(count, N) of them, distinct and increasing.
+TEST(SampleSet, QuerySamplesAreExactlyTheCount)
+{
+  using CGAL::NLPSS::internal::query_samples;
+  EXPECT_EQ(query_samples(10, 3), (std::vector<std::size_t>{1, 5, 8}));
+  EXPECT_EQ(query_samples(5, 20).size(), 5u);
+  EXPECT_TRUE(query_samples(5, 0).empty());
+  EXPECT_TRUE(query_samples(0, 4).empty());
+  for (const std::size_t n : {13000u, 20000u, 413000u}) {
+    const auto q = query_samples(n, 12000);
+    EXPECT_EQ(q.size(), (std::min<std::size_t>)(n, 12000));
+    for (std::size_t k = 1; k < q.size(); ++k) EXPECT_LT(q[k - 1], q[k]);
+    EXPECT_LT(q.back(), n);
+  }
+}
+
 TEST(AllModels, DegenerateButValidInput)
 {
   // Duplicated samples and a sparse region: results stay finite and near the data, flagged.
