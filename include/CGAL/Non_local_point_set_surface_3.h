@@ -58,7 +58,7 @@ height patches sampled on S_t0's tangent plane from the fine surface S_t1:
 
 Where the non-local weights are weak the result boils down to the local model (paper,
 abstract (ii) and section III.C): with W the sum of the similarity weights and M the mass of
-the local kernel at the fallback scale t_f at Pi^t0(x), lambda = W / (W + alpha M) and
+the local kernel at the fallback scale t_f at x (at a sample: the sample), lambda = W / (W + alpha M) and
 f(x) = lambda f_NL(x) + (1 - lambda) f^t_f(x), Pi(x) = lambda Pi_NL(x) + (1 - lambda) Pi^t_f(x).
 alpha M counts the fallback's samples as perfectly similar patches (the paper's
 alpha Z_t w_t); t_f is chosen by cross-validation (`NLPSS::Scale_selection`), so that a clean
@@ -68,8 +68,10 @@ representatives of the samples (cubes in the proportion of S_t0's cells to t0, a
 the noise, the fallback's cross-validated prediction error) where a cell is at least a spacing
 (clean input keeps the samples).
 
-The descriptor and the spatial kernel are taken at x* = Pi^t0(x), so Pi_NL(x) is a
-single step and idempotent (moving along n^t0 does not change x*). How the sums run over the
+The descriptor is taken at x* = Pi^t0(x), so Pi_NL(x) is a single step and idempotent
+(moving along n^t0 does not change x*); the fallback kernel's mass M at x itself, as the
+paper's spatial kernel: where S_t0 is off the data (thin parts at a large t0) M at x* is small
+and trusted the non-local term there (doc/benchmarks.md, twenty-seventh run). How the sums run over the
 samples is `NLPSS::Parameters::sum`; away from the samples f_NL can be blended from the
 construction's results at the nearest samples, for fast meshing (`NLPSS::Parameters::evaluation`).
 
@@ -205,7 +207,7 @@ public:
     r.flags = e.flags;
     r.iterations = 1;
     if (e.confidence < 1) {
-      const NLPSS::PSS_projection f = m->fallback.project(x);  // from x, as in the construction
+      const NLPSS::PSS_projection f = m->fallback_projection(x, e.base_point);  // as in the construction
       r.point = e.confidence * r.point + (1 - e.confidence) * f.point;
       r.flags |= f.flags;
     }
@@ -292,7 +294,7 @@ private:
     }
     const NLPSS::Weighted_sum sum = m->final_sum(q.data(), c.point, nn.second == 0 ? std::size_t(nn.first) : NLPSS::internal::Non_local_sum::no_sample);
     e.displacement = sum.mean();
-    e.confidence = m->confidence(sum.weight, c.point);
+    e.confidence = m->confidence(sum.weight, x);
     e.value = e.coarse_value - e.displacement;  // eq. (11)
     if (e.confidence < 1) {
       const NLPSS::PSS_evaluation f = m->fallback.evaluate(x);
@@ -562,27 +564,19 @@ private:
       const bool ok3 = NLPSS::internal::parallel_for<ConcurrencyTag>(
           N,
           [&](std::size_t i) {
-            // One search for the fallback's kernel mass at the base point and its projection.
+            // One search for the fallback's kernel mass at the sample and its projection.
             thread_local NLPSS::internal::Neighbor_pool pool;
             thread_local std::vector<NLPSS::Neighbor> found;
             const PSS_sample_set_3& F = fallback.samples();
             pool.fill(F, S.point(i), sample_pool_radius * fallback.scale(), found);
             NLPSS::internal::Fit_context pooled(F, pool);
             mnl[i] = sums[i].mean();
-            lambda[i] = confidence(sums[i].weight, base[i]);
+            lambda[i] = confidence(sums[i].weight, S.point(i));
             result[i] = base[i] + mnl[i] * base_n[i];  // eq. (10)
             result_n[i] = base_n[i];
             fb_value[i] = 0;
             if (lambda[i] < 1) {
-              // Started at the sample, not at the base point: where S_t0 merges parts that lie
-              // close together (thin parts of the elephant at t0 = 22 s) the base point can be
-              // nearer another part, and a projection started there converged onto it: 1.4 % of
-              // the elephant's samples at 50k and sigma 1 % (0.37 % at 0.5 %) ended farther than
-              // 6 sigma from the point they were drawn at (the local model: 0.008 %), which the
-              // RMS to the truth does not see (doc/benchmarks.md, twenty-sixth run). The base
-              // start saved 0.5 iterations per projection: the 413k construction takes 5.4 %
-              // longer (48.6 -> 51.2 s); at 50k the difference is not measurable.
-              const NLPSS::PSS_projection f = fallback.project(S.point(i));
+              const NLPSS::PSS_projection f = fallback_projection(S.point(i), base[i]);
               fb_value[i] = (S.point(i) - f.point).dot(f.normal);
               result[i] = lambda[i] * result[i] + (1 - lambda[i]) * f.point;
               result_n[i] = blend_normals(lambda[i], base_n[i], f.normal);
@@ -778,7 +772,8 @@ private:
     static constexpr double fine_cell_factor = 2;
     static constexpr double fine_cell_noise_factor = 1.5;
 
-    // lambda = W / (W + alpha M), M the fallback kernel's mass at c (paper section III.C).
+    // lambda = W / (W + alpha M), M the fallback kernel's mass at c, the point evaluated or
+    // the sample (paper section III.C).
     double confidence(double W, const Vector3& c) const
     {
       if (!(alpha > 0)) return 1.0;
@@ -791,6 +786,23 @@ private:
       for (const auto& q : nb) M += F.mass(q.first) * NLPSS::internal::pss_weight(q.second / r2);
       return W / (W + alpha * M);
     }
+
+    // The fallback's projection of x, started at the base point Pi^t0(x) (0.5 iterations fewer
+    // than from x), and again from x where it landed farther than 3 sigma-hat from x: where S_t0
+    // merges parts that lie close together (thin parts of the elephant at t0 = 22 s) the base
+    // point can be nearer another part, and a projection started there converged onto it: 1.4 %
+    // of the elephant's samples at 50k and sigma 1 % ended farther than 6 sigma from the point
+    // they were drawn at (the local model: 0.008 %), which the RMS to the truth does not see.
+    // Starting at x always removes them too but costs 5.4 % of the 413k construction; this wins
+    // back about half of that (doc/benchmarks.md, twenty-sixth and twenty-seventh runs).
+    NLPSS::PSS_projection fallback_projection(const Vector3& x, const Vector3& base_point) const
+    {
+      const NLPSS::PSS_projection f = fallback.project(x, &base_point);
+      const double far = fallback_landing_factor * fallback_selection.prediction_rms;
+      if (f.point.allFinite() && !((f.point - x).squaredNorm() > far * far)) return f;
+      return fallback.project(x);
+    }
+    static constexpr double fallback_landing_factor = 3;
 
     static Vector3 blend_normals(double lambda, const Vector3& a, const Vector3& b)
     {

@@ -139,8 +139,8 @@ TEST(NLPSS, NoiseFreePlaneGivesZero)
 }
 
 // The paper's claim (ii): with a huge alpha the NLPSS is its local model at the fallback
-// scale, at the samples and away from them (its projection started, as NLPSS starts it, at
-// the point projected); with alpha = 0 it is the non-local mean alone.
+// scale, at the samples and away from them (its projection started where NLPSS starts it);
+// with alpha = 0 it is the non-local mean alone.
 TEST(NLPSS, HugeAlphaGivesTheLocalModelAndZeroTheNonLocalMean)
 {
   const Mesh mesh = make_shape("bumpy_sphere");
@@ -153,10 +153,16 @@ TEST(NLPSS, HugeAlphaGivesTheLocalModelAndZeroTheNonLocalMean)
   const double sp = samples->average_spacing();
   for (std::size_t i = 0; i < samples->size(); i += 97) {
     EXPECT_LT(s.confidence(i), 1e-6);
-    EXPECT_LT((s.project_sample(i).point - f.project(samples->point(i)).point).norm(), 1e-6 * sp);
+    // The local model's projection started at the base point or, where that landed far away,
+    // at the point itself (both within the projection's tolerance of each other here).
+    auto from_either_start = [&](const Vector3& result, const Vector3& p, const Vector3& b) {
+      return (std::min)((result - f.project(p, &b).point).norm(), (result - f.project(p).point).norm());
+    };
+    EXPECT_LT(from_either_start(s.project_sample(i).point, samples->point(i), s.base_point(i)), 1e-6 * sp);
     const Vector3 x = samples->point(i) + 0.7 * sp * samples->normal(i);
     EXPECT_NEAR(s.evaluate(x).value, f.evaluate(x).value, 1e-6 * sp);
-    EXPECT_LT((s.project(x).point - f.project(x).point).norm(), 1e-6 * sp);
+    EXPECT_LT(from_either_start(s.project(x).point, x, s.evaluate_non_local(x).base_point), 1e-6 * sp);
+    EXPECT_LT((s.project(x).point - f.project(x).point).norm(), 1e-2 * f.scale());
   }
   prm.alpha = 0;
   NLPSS z(samples, prm);
@@ -197,9 +203,10 @@ TEST(NLPSS, FallbackOverCellsIsAsAccurateAsOverTheSamples)
 // projections started at Pi^t0(p_i) converged onto the other part for 0.44 % of the samples
 // (farther than 6 sigma from the points they were drawn at, where a correct filter leaves
 // about 1e-8 of them; 1.4 % at 50k); the RMS to the truth hardly sees it, those samples are
-// on the surface. Started at the sample: 0.04 %, as APSS at its best scale (started there
-// where Pi^t0(p_i) is farther than 3 sigma from it: 0.14 %). The public projection of a sample
-// gives the same.
+// on the surface. Started again at the sample where that landing is farther than 3 sigma-hat
+// from it: 0.04 %, as always from the sample and as APSS at its best scale (started at the
+// sample only where Pi^t0(p_i) is farther than 3 sigma from it: 0.14 %). The public
+// projection of a sample gives the same.
 TEST(NLPSS, NoSampleMovesOntoAnotherPart)
 {
   Mesh mesh;
