@@ -469,6 +469,56 @@ TEST(AllModels, DegenerateButValidInput)
   }
 }
 
+// The automatic scale on the smallest and on degenerate inputs: a valid choice among the
+// candidates (finite, positive, its score finite) and a finite projection at it, or a clear
+// exception, never a crash or NaN; noise-free planar input gets no noise.
+TEST(AllModels, LocalScaleSelectionOnTinyAndDegenerateInput)
+{
+  auto check = [](const char* what, const Point_list& pts) {
+    SCOPED_TRACE(what);
+    const Samples s = make_samples(pts);
+    const CGAL::APSS_surface_3<K> apss(s, Length::spacings(2));
+    CGAL::NLPSS::Scale_selection sel;
+    try {
+      sel = CGAL::NLPSS::select_local_scale<CGAL::Sequential_tag>(apss);
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "threw: " << e.what();
+      return sel;
+    }
+    EXPECT_TRUE(std::isfinite(sel.scale) && sel.scale > 0);
+    EXPECT_TRUE(std::isfinite(sel.prediction_rms) && sel.prediction_rms >= 0);
+    EXPECT_FALSE(sel.scores.empty());
+    bool among = false;
+    for (const auto& c : sel.scores) among = among || c.scale == sel.scale;
+    EXPECT_TRUE(among);
+    EXPECT_LE(sel.queries, pts.size());
+    const auto r = apss.at_scale(Length::absolute(sel.scale)).project(v3(pts.front().first) + Vector3(0, 0, 0.01));
+    EXPECT_TRUE(r.point.allFinite());
+    return sel;
+  };
+  // The smallest accepted set: 8 samples of a plane.
+  Point_list tiny;
+  for (int i = 0; i < 8; ++i) tiny.emplace_back(Point(0.1 * (i % 4), 0.1 * (i / 4), 0), Vector(0, 0, 1));
+  EXPECT_LT(check("8 samples of a plane", tiny).prediction_rms, 1e-9);
+  // Two scan lines (every neighbourhood collinear at small scales).
+  Point_list scan;
+  for (int i = 0; i < 300; ++i) scan.emplace_back(Point(0.01 * i, 0, 0), Vector(0, 0, 1));
+  for (int i = 0; i < 300; ++i) scan.emplace_back(Point(0.01 * i, 0.5, 0), Vector(0, 0, 1));
+  EXPECT_LT(check("two scan lines", scan).prediction_rms, 1e-9);
+  // Every sample 3 times over; 20 times over the spacing is zero and the sample set says so.
+  Point_list dup, dup20;
+  for (const auto& p : sphere_samples(1, 100)) {
+    for (int k = 0; k < 3; ++k) dup.push_back(p);
+    for (int k = 0; k < 20; ++k) dup20.push_back(p);
+  }
+  check("duplicates", dup);
+  EXPECT_THROW(make_samples(dup20), CGAL::NLPSS::Invalid_point_set);
+  // An isolated sample far from a small sphere.
+  Point_list lone = sphere_samples(1, 60);
+  lone.emplace_back(Point(0, 0, 50), Vector(0, 0, 1));
+  check("an isolated sample", lone);
+}
+
 TEST(AllModels, WorksOnPointSet3)
 {
   CGAL::Point_set_3<Point> ps;
