@@ -651,8 +651,10 @@ private:
       return (prm.two_stage ? stage2 : stage1)->sum(q, c, sample);
     }
 
-    // The fallback's scale: select_local_scale()'s choice among 2 to 22.6 average spacings
-    // (ratio sqrt 2), the automatic local model, or the given scale scored by it. Its queries'
+    // The fallback's scale: select_local_scale()'s choice among its default candidates, 2 to
+    // 32 average spacings (ratio sqrt 2): the automatic local model (up to 22.6 s until the
+    // twenty-seventh run of doc/benchmarks.md, where the smooth blob's scores still fell at
+    // 22.6 s), or the given scale scored by it. Its queries'
     // footprints are on the local model, not on S_t0: over S_t0's (until the twenty-fifth run
     // of doc/benchmarks.md) the choice and the noise estimate followed t0 where S_t0 blurs thin
     // parts (the elephant at 1 %, t0 = 9 / 15 / 22 / 32 s: t_f 7.0 / 4.5 / 5.2 / 7.2 s, the
@@ -662,17 +664,12 @@ private:
     void select_fallback(const NLPSS::internal::Callback& cb)
     {
       const PSS_sample_set_3& S = *work;
-      std::vector<double> candidates;
-      if (prm.fallback_scale) {
-        candidates.push_back(prm.fallback_scale->resolve(S.average_spacing()));
-      } else {
-        candidates = NLPSS::internal::candidate_scales(S.average_spacing(), largest_fallback_candidate);
-      }
+      std::vector<double> candidates;  // empty: the selection's own, as for the local models
+      if (prm.fallback_scale) candidates.push_back(prm.fallback_scale->resolve(S.average_spacing()));
       fallback_selection = NLPSS::select_local_scale<ConcurrencyTag>(fine, candidates, fallback_queries, cb);
       fallback = fine.at_scale(NLPSS::Length::absolute(fallback_selection.scale));
       fallback.set_projection_tolerance(projection_tolerance * fallback.scale());
     }
-    static constexpr double largest_fallback_candidate = 23;
     static constexpr std::size_t fallback_queries = 4000;
 
     // The fallback over cell representatives (after widen_coarse_cells(): in proportion to S_t0's).
@@ -682,7 +679,7 @@ private:
       const double tf = fallback.scale();
       // Over cell representatives in the proportion of S_t0's cells to t0, at most twice the
       // noise, where a cell is at least a spacing: the blend projects every sample whose
-      // confidence is below 1 onto the fallback, and at the largest candidate scale (22.6 s)
+      // confidence is below 1 onto the fallback, and at a large candidate scale (22.6 s)
       // its fits ran over thousands of samples (blob, 413k samples: the blend 18.6 -> 8.7 s,
       // RMS -0.09 %). The mean of a cell lies about c^2 / (12 R) inside a surface of radius R
       // (S_t0's displacements make up for it, the fallback's result would not): for c <= 2 sigma

@@ -934,8 +934,9 @@ TEST(NLPSS, SmoothBlobBoilsDownToLocalModel)
   CGAL::project_onto_point_set_surface<CGAL::Parallel_tag>(a, s.coarse_surface(), np());
   const double apss = gt.errors(a).rms, nl = gt.errors(as_points(pts, filtered(s))).rms;
   std::printf("blob: APSS at t0 %.5g, NLPSS %.5g (%.3fx)\n", apss, nl, nl / apss);
-  // The target is 1.02 x; measured 1.11 x with the defaults (user manual, Parameter Study:
-  // where every patch is similar the non-local mean averages displacements over the whole
-  // surface). This guards the measured level.
-  EXPECT_LT(nl, 1.18 * apss);
+  // The target is 1.02 x. Measured 1.11 x when this test was written (user manual,
+  // Parameter Study: where every patch is similar the non-local mean averages displacements
+  // over the whole surface), 0.996 x at 7d0c79b (doc/benchmarks.md, twenty-seventh run). This
+  // guards that level, with a margin for other compilers.
+  EXPECT_LT(nl, 1.03 * apss);
 }

@@ -135,7 +135,7 @@ struct Parameters
   /// (the non-local mean alone, S_t0 where nothing is similar).
   double alpha = 1.0;
   /// Scale t_f of the fallback local model. Default: the local model's automatic scale
-  /// (`select_local_scale()`, candidates up to 22.6 s), about t1 or less on clean input and
+  /// (`select_local_scale()`, candidates up to 32 s), about t1 or less on clean input and
   /// larger on noisy input. Given, it is only scored (the noise estimate).
   std::optional<Length> fallback_scale;
   /// The rotation of the patches about the normal (eq.\ 7).
