@@ -178,12 +178,16 @@ public:
   surface of scale t >> `cell` over them is the surface over `S` with t^2 / cell^2 fewer
   neighbours per fit. If given, `cell_of[i]` gets the representative of sample i and
   `normal_sums` the sum of every cell's normals (before normalisation): what a fit needs to
-  leave one sample out of its cell.
+  leave one sample out of its cell. `normals`, if given (one per sample), are binned and
+  averaged instead of the samples' own.
   */
   static std::shared_ptr<const PSS_sample_set_3> cell_representatives(const PSS_sample_set_3& S, double cell,
                                                                       std::vector<std::uint32_t>* cell_of = nullptr,
-                                                                      std::vector<Vector3>* normal_sums = nullptr)
+                                                                      std::vector<Vector3>* normal_sums = nullptr,
+                                                                      const std::vector<Vector3>* normals = nullptr)
   {
+    const std::vector<Vector3>& N = normals ? *normals : S.normals();
+    if (N.size() != S.size()) throw NLPSS::Invalid_parameter("cell_representatives: one normal per sample is needed");
     // Bins by cones rather than by the axis and sign of a normal's largest coordinate: with
     // estimated normals a sheet whose normal is near a diagonal had its cubes split in two or
     // three (at 413k the fine cells of t1 / 3.75 were 19 % more; with them, RMS on the 29
@@ -206,7 +210,7 @@ public:
       bins.clear();
       for (; b < keys.size() && keys[b].first == keys[a].first; ++b) {
         const std::uint32_t i = keys[b].second;
-        const Vector3& ni = S.normal(i);
+        const Vector3& ni = N[i];
         std::size_t j = 0;
         while (j < bins.size() && !(bins[j].first_normal.dot(ni) > 0.5)) ++j;  // cos 60 degrees
         if (j == bins.size()) bins.push_back({ni, Vector3::Zero(), Vector3::Zero(), 0.0, i});
@@ -218,7 +222,7 @@ public:
       for (const Bin& bin : bins) {
         if (normal_sums) normal_sums->push_back(bin.sn);
         p.push_back(bin.sp / bin.count);
-        n.push_back(bin.sn.norm() > 1e-6 * bin.count ? Vector3(bin.sn) : S.normal(bin.first));
+        n.push_back(bin.sn.norm() > 1e-6 * bin.count ? Vector3(bin.sn) : N[bin.first]);
         mass.push_back(bin.count);
       }
       a = b;
@@ -236,12 +240,13 @@ public:
   static std::shared_ptr<const PSS_sample_set_3> cell_representatives_if_usable(const PSS_sample_set_3& S, double cell,
                                                                                 std::size_t min_count,
                                                                                 std::vector<std::uint32_t>* cell_of = nullptr,
-                                                                                std::vector<Vector3>* normal_sums = nullptr)
+                                                                                std::vector<Vector3>* normal_sums = nullptr,
+                                                                                const std::vector<Vector3>* normals = nullptr)
   {
     std::shared_ptr<const PSS_sample_set_3> r;
     if (cell > 0 && std::isfinite(cell)) {
       try {
-        r = cell_representatives(S, cell, cell_of, normal_sums);
+        r = cell_representatives(S, cell, cell_of, normal_sums, normals);
         if (r->size() < min_count) r.reset();
       } catch (const NLPSS::Invalid_point_set&) {
         r.reset();

@@ -211,6 +211,43 @@ TEST(AllModels, LocalScaleSecondPassHoldsOnThinParts)
   EXPECT_LT(e, 1.03 * best);
 }
 
+// The large candidates are scored over cell representatives (t / 7.5, at least 2 spacings):
+// their scores and the samples' weights in their own fits must be those of the fits over the
+// samples, the query left out of its cell and its neighbours' normals changed without it.
+TEST(AllModels, LocalScaleScoresOverCellsMatchTheSamples)
+{
+  namespace I = CGAL::NLPSS::internal;
+  const Mesh mesh = make_shape("blob");
+  const Point_list pts = sample(mesh, 20000, 0.005 * bbox_diagonal(mesh), 7);
+  const Samples samples = make_samples(pts);
+  const CGAL::PSS_sample_set_3& S = *samples;
+  const double sp = S.average_spacing();
+  const CGAL::APSS_surface_3<K> apss(samples, Length::spacings(1));
+  I::Independent_normals normals;
+  normals.build<CGAL::Parallel_tag>(S, 18);
+  const std::vector<std::size_t> q = I::spread_samples(S, 3000);
+  const auto left_out = normals.without_each<CGAL::Parallel_tag>(q);
+  const auto pilot = I::pilot_surface(apss, 22 * sp);
+  std::vector<Vector3> base(q.size()), base_n(q.size());
+  for (std::size_t a = 0; a < q.size(); ++a) {
+    const CGAL::NLPSS::PSS_projection c = pilot.project(S.point(q[a]));
+    base[a] = c.point;
+    base_n[a] = c.normal;
+  }
+  const std::vector<double> t = {16 * sp, 22.6 * sp, 32 * sp};
+  const auto cells = I::select_scale<CGAL::Parallel_tag>(apss, t, q, base, base_n, normals, left_out, {}, true);
+  const auto over_samples = I::select_scale<CGAL::Parallel_tag>(apss, t, q, base, base_n, normals, left_out, {}, true, 1e300);
+  ASSERT_EQ(cells.scores.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    const auto &c = cells.scores[k], &s = over_samples.scores[k];
+    std::printf("t %.3g s: cv rms %.6g over cells, %.6g over the samples; self-influence %.4g / %.4g\n", c.scale / sp,
+                c.cv_rms, s.cv_rms, c.self_influence, s.self_influence);
+    EXPECT_NEAR(c.cv_rms / s.cv_rms, 1.0, 1e-3);
+    EXPECT_GT(s.self_influence, 0.0);
+    EXPECT_NEAR(c.self_influence / s.self_influence, 1.0, 0.25);
+  }
+}
+
 // The selection on a smooth shape, and its checks of the candidates (cheap: also run under
 // the sanitizers, which skip the sweep above).
 TEST(AllModels, LocalScaleSelectionPrefersLargeScalesOnASphereAndChecksCandidates)
@@ -423,6 +460,30 @@ TEST(SampleSet, UsableCellRepresentativesOrNull)
   for (int i = 0; i < 200; ++i) lines.emplace_back(Point(0.01 * i, 0.001, 0), Vector(0, 0, 1));
   EXPECT_FALSE(Set::cell_representatives_if_usable(*make_samples(lines), 0.05, 1, &of, &sums));
   EXPECT_TRUE(of.empty() && sums.empty());
+}
+
+// Cell representatives of other normals than the samples' (the selection's independent ones):
+// binned and averaged from those, one per sample or an Invalid_parameter.
+TEST(SampleSet, CellRepresentativesOfGivenNormals)
+{
+  using Set = CGAL::PSS_sample_set_3;
+  const auto s = make_samples(sphere_samples(1, 2000));
+  const double cell = 3 * s->average_spacing();
+  std::vector<Vector3> flipped(s->size());
+  for (std::size_t i = 0; i < s->size(); ++i) flipped[i] = -s->normal(i);
+  std::vector<std::uint32_t> of, of_flipped;
+  std::vector<Vector3> sums, sums_flipped;
+  const auto r = Set::cell_representatives(*s, cell, &of, &sums);
+  const auto f = Set::cell_representatives(*s, cell, &of_flipped, &sums_flipped, &flipped);
+  ASSERT_EQ(r->size(), f->size());
+  EXPECT_EQ(of, of_flipped);
+  for (std::size_t c = 0; c < r->size(); ++c) {
+    EXPECT_EQ(r->point(c), f->point(c));
+    EXPECT_LT((r->normal(c) + f->normal(c)).norm(), 1e-12);
+    EXPECT_LT((sums[c] + sums_flipped[c]).norm(), 1e-12);
+  }
+  flipped.pop_back();
+  EXPECT_THROW(Set::cell_representatives(*s, cell, nullptr, nullptr, &flipped), CGAL::NLPSS::Invalid_parameter);
 }
 
 // The selection's query samples: exactly min(count, N) of them, distinct and increasing.

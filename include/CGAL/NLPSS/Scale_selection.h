@@ -17,6 +17,8 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <memory>
+#include <optional>
 #include <vector>
 
 namespace CGAL {
@@ -143,6 +145,88 @@ private:
   std::vector<double> m_reach;  // squared distance to the k-th nearest other sample
 };
 
+// The fewest cell representatives that a surface is fitted over (else over the samples).
+constexpr std::size_t min_cell_representatives = 64;
+
+// The candidates of select_scale() whose cells of t / 7.5 (the pilot's proportion) are at
+// least this many average spacings (t >= 15 s) are fitted over cell representatives of the
+// samples with their independent normals, the query left out of its cell and the normals'
+// changes without it applied to their cells' sums: their fits ran over thousands of samples
+// (32 s: about 2700) and cost most of the selection. Scores over cells and over the samples
+// agree to 0.1 % (doc/benchmarks.md, twenty-eighth run); at cells of one spacing (t >= 7.5 s,
+// about one sample per cell at 8 s) the choice moved for no time saved.
+constexpr double score_cell_spacings = 2;
+// The fewest samples per cell, on average, for a candidate to be scored over cells.
+constexpr std::size_t min_score_cell_occupancy = 4;
+
+// A candidate's cell representatives, with what leaving a sample out of its cell needs. The
+// mean of a cell lies about H var / 2 inside a surface of mean curvature H (var: the
+// tangential variance of its members), which a score over the means adds to every residual
+// (32 s over cells of t / 7.5, 20 000 samples of the blob: +0.33 % RMS, enough to move the
+// choice where the scores are flat); each representative is moved out by that offset,
+// estimated from its members' normals: sum_j t(n_j) . t(p_j - mean) / 2m, t() the part in the
+// cell's tangent plane (a normal tilts by the curvature times the tangential offset; the parts
+// along the normal would add the members' noise).
+struct Score_cells
+{
+  std::shared_ptr<const PSS_sample_set_3> reps;
+  std::vector<std::uint32_t> cell_of;
+  std::vector<Vector3> normal_sums, means;
+  std::vector<Eigen::Matrix3d> np_sums;  // sum_j n_j p_j^T
+
+  Score_cells(const PSS_sample_set_3& S, const std::vector<Vector3>& normals, double side)
+  {
+    auto cells = PSS_sample_set_3::cell_representatives_if_usable(S, side, min_cell_representatives, &cell_of,
+                                                                   &normal_sums, &normals);
+    // Cells of few samples (cubes that cut a noise band thicker than them into layers, 413k
+    // samples at sigma 0.5 %: 1.5 per cell at 16 s) raised the samples' weights in their own
+    // fits by 17 % and moved the choice; there the fits stay over the samples.
+    if (!cells || S.size() < min_score_cell_occupancy * cells->size()) return;
+    const std::size_t C = cells->size();
+    means = cells->points();
+    np_sums.assign(C, Eigen::Matrix3d::Zero());
+    for (std::size_t j = 0; j < S.size(); ++j) np_sums[cell_of[j]] += normals[j] * S.point(j).transpose();
+    std::vector<Vector3> p(C), n(C);
+    std::vector<double> m(C);
+    for (std::size_t c = 0; c < C; ++c) {
+      m[c] = cells->mass(c);
+      n[c] = cells->normal(c);
+      p[c] = corrected(means[c], normal_sums[c], np_sums[c], m[c], n[c]);
+    }
+    try {
+      reps = std::make_shared<const PSS_sample_set_3>(std::move(p), std::move(n), std::move(m));
+    } catch (const Invalid_point_set&) {
+      reps.reset();  // (the moved representatives rejected: the fits stay over the samples)
+    }
+  }
+
+  // Representative c without sample i (position p, normal n), its normal sum `sum` (with the
+  // changes of its other members' normals).
+  Cell_downdate without(std::uint32_t c, const Vector3& sum, const Vector3& p, const Vector3& n) const
+  {
+    Cell_downdate d;
+    d.set = reps.get();
+    d.index = c;
+    d.mass = reps->mass(c) - 1;
+    if (d.mass > 0) {
+      const Vector3 mean = (reps->mass(c) * means[c] - p) / d.mass, s = sum - n;
+      d.normal = s.norm() > 1e-6 * d.mass ? Vector3(s.normalized()) : reps->normal(c);
+      d.point = corrected(mean, s, np_sums[c] - n * p.transpose(), d.mass, d.normal);
+    }
+    return d;
+  }
+
+private:
+  // sum_j n_j d_j^T = NP - (sum_j n_j) mean^T with d_j = p_j - mean; its trace less its part
+  // along the unit normal u is the sum of the tangential products.
+  static Vector3 corrected(const Vector3& mean, const Vector3& normal_sum, const Eigen::Matrix3d& np_sum, double m,
+                           const Vector3& u)
+  {
+    const Eigen::Matrix3d A = np_sum - normal_sum * mean.transpose();
+    return mean + ((A.trace() - u.dot(A * u)) / (2 * m)) * u;
+  }
+};
+
 // Cross-validation score of `model` at every scale of `candidates` (absolute, increasing) on
 // the query samples `queries`, whose footprints on the coarse surface are base[i] with unit
 // normals base_n[i]; the chosen scale is the minimum of the scores (with `in_sample`, of the
@@ -153,7 +237,8 @@ Scale_selection select_scale(const LocalModel& model, const std::vector<double>&
                              const std::vector<std::size_t>& queries, const std::vector<Vector3>& base,
                              const std::vector<Vector3>& base_n, const Independent_normals& normals,
                              const std::vector<Independent_normals::Overrides>& left_out_normals,
-                             const Callback& callback = Callback(), bool in_sample = false)
+                             const Callback& callback = Callback(), bool in_sample = false,
+                             double cell_spacings = score_cell_spacings)
 {
   Scale_selection sel;
   sel.queries = queries.size();
@@ -161,15 +246,52 @@ Scale_selection select_scale(const LocalModel& model, const std::vector<double>&
   const PSS_sample_set_3& S = model.samples();
   const std::size_t T = candidates.size(), Q = queries.size();
   std::vector<LocalModel> models;
-  for (double t : candidates) models.push_back(model.at_scale(Length::absolute(t)));
+  std::vector<std::optional<Score_cells>> cells(T);
+  for (std::size_t k = 0; k < T; ++k) {
+    const double t = candidates[k];
+    models.push_back(model.at_scale(Length::absolute(t)));
+    // Large candidates are fitted over cell representatives of their samples and independent
+    // normals (see score_cell_spacings); the query's cell is downdated to leave it out.
+    const double side = t / Parameters::default_coarse_cells_per_t0;
+    if (side >= cell_spacings * S.average_spacing()) {
+      cells[k].emplace(S, normals.normals(), side);
+      if (cells[k]->reps) models.back() = model.over(cells[k]->reps, t);
+    }
+  }
   std::vector<double> r(T * Q, 0.0), r_in(in_sample ? T * Q : 0, 0.0);
   const bool done = parallel_for<ConcurrencyTag>(Q, [&](std::size_t a) {
     const std::size_t i = queries[a];
     const double height = (S.point(i) - base[a]).dot(base_n[a]);
-    auto residuals = [&](const Fit_view& view, std::vector<double>& out) {
+    thread_local std::vector<std::pair<std::uint32_t, Vector3>> cell_normals;
+    auto residuals = [&](const Fit_view& view, bool left_out, std::vector<double>& out) {
       Fit_context guard(view);
       for (std::size_t k = 0; k < T; ++k) {
         unsigned flags = 0;
+        std::optional<Cell_downdate_context> down;
+        std::optional<Fit_context> cell_view;
+        if (left_out && cells[k] && cells[k]->reps) {
+          // The sample's cell without it, and the cells of the samples whose normals change
+          // without it with their normal sums changed accordingly.
+          const Score_cells& C = *cells[k];
+          const std::uint32_t c = C.cell_of[i];
+          Vector3 own = C.normal_sums[c];
+          cell_normals.clear();
+          for (const auto& o : left_out_normals[a]) {
+            const std::uint32_t cj = C.cell_of[o.first];
+            const Vector3 delta = o.second - normals.normals()[o.first];
+            if (cj == c) { own += delta; continue; }
+            auto it = std::find_if(cell_normals.begin(), cell_normals.end(), [&](const auto& e) { return e.first == cj; });
+            if (it == cell_normals.end()) cell_normals.emplace_back(cj, C.normal_sums[cj] + delta);
+            else it->second += delta;
+          }
+          for (auto& e : cell_normals)
+            e.second = e.second.norm() > 0 ? Vector3(e.second.normalized()) : C.reps->normal(e.first);
+          Fit_view cv;
+          cv.set = C.reps.get();
+          cv.normal_overrides = &cell_normals;
+          cell_view.emplace(cv);
+          down.emplace(C.without(c, own, S.point(i), normals.normals()[i]));
+        }
         const Algebraic_sphere s = models[k].primitive(base[a], flags);
         const double res = height - s.offset_along(base[a], base_n[a]);
         out[k * Q + a] = std::isfinite(res) ? res : 0.0;
@@ -178,10 +300,10 @@ Scale_selection select_scale(const LocalModel& model, const std::vector<double>&
     Fit_view view;
     view.set = &S;
     view.normals = &normals.normals();
-    if (in_sample) residuals(view, r_in);  // the same fits with the sample (and the normals it is part of)
+    if (in_sample) residuals(view, false, r_in);  // the same fits with the sample (and the normals it is part of)
     view.left_out = std::uint32_t(i);
     view.normal_overrides = &left_out_normals[a];
-    residuals(view, r);
+    residuals(view, true, r);
   }, callback);
   if (!done) throw Operation_cancelled();
   // Winsorised mean squares: residuals beyond 5 robust standard deviations (outliers, samples
@@ -268,8 +390,6 @@ inline std::vector<double> candidate_scales(double spacing, double largest)
   return c;
 }
 
-// The fewest cell representatives that a surface is fitted over (else over the samples).
-constexpr std::size_t min_cell_representatives = 64;
 
 // The pilot surface of select_local_scale() at scale t: the model over cell representatives of
 // side t / 7.5 (the coarse surface's default proportion, `Parameters::default_coarse_cells_per_t0`),
@@ -336,7 +456,10 @@ passes:
 
 Each pilot is the model over cell representatives of a seventh and a half of its scale (as the
 NLPSS's coarse surface is): it only places the footprints, and over cells its projections fit
-about 50 times fewer neighbours.
+about 50 times fewer neighbours. The candidates of 15 average spacings and more are scored over
+cell representatives of the same proportion too, each moved out of the inward offset of a
+cell's mean on a curved surface, the query left out of its cell (their scores are those over
+the samples to 0.1 %).
 
 Where the scores are flat near their minimum, 4000 queries leave the choice to their noise; the
 last pass pays for more queries only near the minimum. The result is the last pass's selection
