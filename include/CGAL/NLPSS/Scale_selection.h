@@ -153,8 +153,9 @@ constexpr std::size_t min_cell_representatives = 64;
 // samples with their independent normals, the query left out of its cell and the normals'
 // changes without it applied to their cells' sums: their fits ran over thousands of samples
 // (32 s: about 2700) and cost most of the selection. Scores over cells and over the samples
-// agree to 0.1 % (doc/benchmarks.md, twenty-eighth run); at cells of one spacing (t >= 7.5 s,
-// about one sample per cell at 8 s) the choice moved for no time saved.
+// agree to 0.1 % (doc/benchmarks.md, twenty-eighth run). Cells of one spacing (t >= 7.5 s,
+// about one sample per cell at 8 s; tried before the curvature offset below) moved the bumpy
+// sphere's choice (8.40 -> 8.38 s) for no time saved.
 constexpr double score_cell_spacings = 2;
 // The fewest samples per cell, on average, for a candidate to be scored over cells.
 constexpr std::size_t min_score_cell_occupancy = 4;
