@@ -248,6 +248,39 @@ TEST(AllModels, LocalScaleScoresOverCellsMatchTheSamples)
   }
 }
 
+// The scores over cells on degenerate input: a noise-free plane whose samples are all
+// tripled (every normal equal, no curvature to correct, cells with duplicates): the large
+// candidates, scored over cells, predict every left-out sample exactly.
+TEST(AllModels, LocalScaleScoresOverCellsOnADuplicatedPlane)
+{
+  namespace I = CGAL::NLPSS::internal;
+  Point_list pts;
+  for (int i = 0; i < 90; ++i)
+    for (int j = 0; j < 90; ++j)
+      for (int k = 0; k < 3; ++k) pts.emplace_back(Point(0.01 * i, 0.01 * j, 0), Vector(0, 0, 1));
+  const Samples samples = make_samples(pts);
+  const CGAL::PSS_sample_set_3& S = *samples;
+  const double sp = S.average_spacing();
+  const CGAL::APSS_surface_3<K> apss(samples, Length::spacings(1));
+  I::Independent_normals normals;
+  normals.build<CGAL::Sequential_tag>(S, 18);
+  const std::vector<std::size_t> q = I::spread_samples(S, 500);
+  const auto left_out = normals.without_each<CGAL::Sequential_tag>(q);
+  std::vector<Vector3> base(q.size()), base_n(q.size(), Vector3::UnitZ());
+  for (std::size_t a = 0; a < q.size(); ++a) base[a] = S.point(q[a]);
+  const std::vector<double> t = {16 * sp, 32 * sp};
+  // The path taken: cells of the 16 s candidate, their moved means still on the plane.
+  const I::Score_cells cells(S, normals.normals(), t[0] / 7.5);
+  ASSERT_TRUE(cells.reps);
+  for (std::size_t c = 0; c < cells.reps->size(); ++c) EXPECT_LT(std::abs(cells.reps->point(c).z()), 1e-12);
+  const auto sel = I::select_scale<CGAL::Sequential_tag>(apss, t, q, base, base_n, normals, left_out, {}, true);
+  ASSERT_EQ(sel.scores.size(), 2u);
+  for (const auto& sc : sel.scores) {
+    EXPECT_TRUE(std::isfinite(sc.cv_rms) && std::isfinite(sc.self_influence));
+    EXPECT_LT(sc.cv_rms, 1e-9);
+  }
+}
+
 // The selection on a smooth shape, and its checks of the candidates (cheap: also run under
 // the sanitizers, which skip the sweep above).
 TEST(AllModels, LocalScaleSelectionPrefersLargeScalesOnASphereAndChecksCandidates)
