@@ -46,6 +46,10 @@
 //                  (default 0.2)
 //   eval=0         no ground-truth evaluation (throughput and memory runs; metrics are 0)
 //   seed=S exact_normals=1
+//   pca_normals=K jet_normals=K   the input's normals re-estimated over K neighbours (PCA or
+//                  jet; default: jet over 18), oriented like the truth's
+//   refine_normals=T  research (doc/benchmarks.md, twenty-ninth run): the input's normals then
+//                  replaced by those of APSS at T spacings at each sample's projection
 //   NLPSS keys (method nlpss): paper=1 (start from paper()) t0 t1 l n hf h alpha
 //                  est=disp|centre orient=grad|st two=H2FACTOR exact=0|1 sum=exact|indexed|clustered
 //                  K tail dim loo=0|1 cell=C (coarse cell in spacings; 0: S_t0 over the samples)
@@ -74,6 +78,7 @@
 #include <CGAL/bilateral_smooth_point_set.h>
 #include <CGAL/jet_estimate_normals.h>
 #include <CGAL/jet_smooth_point_set.h>
+#include <CGAL/pca_estimate_normals.h>
 #include <nlpss_test_shapes.h>
 #include "pcl_mls.h"
 
@@ -271,8 +276,23 @@ static int run(int argc, char** argv)
     mesh = make_shape(shape);
   }
   const double diag = bbox_diagonal(mesh), density = num("density", 1);
-  const Point_list pts = sample(mesh, N, sigma_pc / 100 * diag, std::uint64_t(num("seed", 1)),
-                                kv.count("exact_normals") ? Normals::exact : Normals::estimated, density, &origins);
+  Point_list pts = sample(mesh, N, sigma_pc / 100 * diag, std::uint64_t(num("seed", 1)),
+                          kv.count("exact_normals") ? Normals::exact : Normals::estimated, density, &origins);
+  if (kv.count("pca_normals") || kv.count("jet_normals")) {
+    // The input's normals re-estimated (PCA or jet over K neighbours), oriented like the former.
+    Point_list q = pts;
+    if (kv.count("pca_normals")) CGAL::pca_estimate_normals<CGAL::Parallel_tag>(q, unsigned(num("pca_normals", 18)), np());
+    else CGAL::jet_estimate_normals<CGAL::Parallel_tag>(q, unsigned(num("jet_normals", 18)), np());
+    for (std::size_t i = 0; i < q.size(); ++i)
+      pts[i].second = q[i].second * pts[i].second < 0 ? -q[i].second : q[i].second;
+  }
+  if (kv.count("refine_normals")) {
+    const auto S0 = std::make_shared<const CGAL::PSS_sample_set_3>(pts, np());
+    Point_list q = pts;
+    CGAL::project_onto_point_set_surface<CGAL::Parallel_tag>(q, CGAL::APSS_surface_3<K>(S0, Length::spacings(num("refine_normals", 9))), np());
+    for (std::size_t i = 0; i < q.size(); ++i)
+      pts[i].second = q[i].second * pts[i].second < 0 ? -q[i].second : q[i].second;
+  }
   stray_radius = num("stray", 6) * sigma_pc / 100 * diag;
   const auto samples = std::make_shared<const CGAL::PSS_sample_set_3>(pts, np());
   Report rep;
