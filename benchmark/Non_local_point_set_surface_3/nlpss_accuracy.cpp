@@ -50,6 +50,8 @@
 //                  jet; default: jet over 18), oriented like the truth's
 //   refine_normals=T  research (doc/benchmarks.md, twenty-ninth run): the input's normals then
 //                  replaced by those of APSS at T spacings at each sample's projection
+//   renormal=P     research (twenty-ninth run): P times, the input's normals replaced by the
+//                  NLPSS result normals (defaults) at the samples, before the methods run
 //   NLPSS keys (method nlpss): paper=1 (start from paper()) t0 t1 l n hf h alpha
 //                  est=disp|centre orient=grad|st two=H2FACTOR exact=0|1 sum=exact|indexed|clustered
 //                  K tail dim loo=0|1 cell=C (coarse cell in spacings; 0: S_t0 over the samples)
@@ -292,6 +294,16 @@ static int run(int argc, char** argv)
     CGAL::project_onto_point_set_surface<CGAL::Parallel_tag>(q, CGAL::APSS_surface_3<K>(S0, Length::spacings(num("refine_normals", 9))), np());
     for (std::size_t i = 0; i < q.size(); ++i)
       pts[i].second = q[i].second * pts[i].second < 0 ? -q[i].second : q[i].second;
+  }
+  for (int pass = 0; pass < int(num("renormal", 0)); ++pass) {
+    const auto t_start = Clock::now();
+    const CGAL::Non_local_point_set_surface_3<K> nl0(std::make_shared<const CGAL::PSS_sample_set_3>(pts, np()));
+    CGAL::NLPSS::internal::parallel_for<CGAL::Parallel_tag>(N, [&](std::size_t i) {
+      const auto r = nl0.project_sample(i);
+      const Vector n(r.normal.x(), r.normal.y(), r.normal.z());
+      pts[i].second = n * pts[i].second < 0 ? -n : n;
+    });
+    std::printf("# renormal pass %d: %.2f s\n", pass + 1, seconds_since(t_start));
   }
   stray_radius = num("stray", 6) * sigma_pc / 100 * diag;
   const auto samples = std::make_shared<const CGAL::PSS_sample_set_3>(pts, np());

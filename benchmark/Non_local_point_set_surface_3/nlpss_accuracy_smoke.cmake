@@ -5,7 +5,7 @@
 # or on output that scripts/bench.sh could not parse.
 #   cmake -DPROGRAM=path/to/nlpss_accuracy -P nlpss_accuracy_smoke.cmake
 execute_process(COMMAND ${PROGRAM} sphere 1500 0.5 methods=apss,jet,twostep,pcl,nlbest scales=3,6 jet_k=12 jet_iter=1
-                        two_scales=3 pcl_r=6 nl_t0=9,15 pca_normals=12 refine_normals=6
+                        two_scales=3 pcl_r=6 nl_t0=9,15 pca_normals=12 refine_normals=6 renormal=1
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "nlpss_accuracy exited with ${rc}\n${out}\n${err}")
