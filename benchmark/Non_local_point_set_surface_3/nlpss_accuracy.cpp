@@ -282,9 +282,13 @@ static int run(int argc, char** argv)
                           kv.count("exact_normals") ? Normals::exact : Normals::estimated, density, &origins);
   if (kv.count("pca_normals") || kv.count("jet_normals")) {
     // The input's normals re-estimated (PCA or jet over K neighbours), oriented like the former.
+    const bool pca = kv.count("pca_normals") > 0;
+    const double k = num(pca ? "pca_normals" : "jet_normals", 18);
+    if (!(k >= 6 && k < double(N) && k == std::floor(k)))
+      throw CGAL::NLPSS::Invalid_parameter("pca_normals / jet_normals: K must be an integer in [6, N)");
     Point_list q = pts;
-    if (kv.count("pca_normals")) CGAL::pca_estimate_normals<CGAL::Parallel_tag>(q, unsigned(num("pca_normals", 18)), np());
-    else CGAL::jet_estimate_normals<CGAL::Parallel_tag>(q, unsigned(num("jet_normals", 18)), np());
+    if (pca) CGAL::pca_estimate_normals<CGAL::Parallel_tag>(q, unsigned(k), np());
+    else CGAL::jet_estimate_normals<CGAL::Parallel_tag>(q, unsigned(k), np());
     for (std::size_t i = 0; i < q.size(); ++i)
       pts[i].second = q[i].second * pts[i].second < 0 ? -q[i].second : q[i].second;
   }
@@ -295,7 +299,10 @@ static int run(int argc, char** argv)
     for (std::size_t i = 0; i < q.size(); ++i)
       pts[i].second = q[i].second * pts[i].second < 0 ? -q[i].second : q[i].second;
   }
-  for (int pass = 0; pass < int(num("renormal", 0)); ++pass) {
+  const double renormal = num("renormal", 0);
+  if (!(renormal >= 0 && renormal <= 10 && renormal == std::floor(renormal)))
+    throw CGAL::NLPSS::Invalid_parameter("renormal: P must be an integer in [0, 10]");
+  for (int pass = 0; pass < int(renormal); ++pass) {
     const auto t_start = Clock::now();
     const CGAL::Non_local_point_set_surface_3<K> nl0(std::make_shared<const CGAL::PSS_sample_set_3>(pts, np()));
     CGAL::NLPSS::internal::parallel_for<CGAL::Parallel_tag>(N, [&](std::size_t i) {

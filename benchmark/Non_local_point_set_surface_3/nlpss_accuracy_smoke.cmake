@@ -51,3 +51,11 @@ if(NOT has_header OR NOT has_best_apss OR NOT has_best_jet OR NOT has_best_twost
   message(FATAL_ERROR "unexpected output (${rows} result lines):\n${out}")
 endif()
 message(STATUS "nlpss_accuracy smoke: ${rows} well-formed result lines")
+# Invalid values of the normal keys: a clean error (exit 2), never a crash.
+foreach(bad pca_normals=0 jet_normals=-3 jet_normals=2.5 renormal=-1 renormal=nan)
+  execute_process(COMMAND ${PROGRAM} sphere 1500 0.5 methods=apss scales=3 ${bad}
+                  RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
+  if(NOT rc EQUAL 2 OR NOT err MATCHES "invalid parameter")
+    message(FATAL_ERROR "nlpss_accuracy ${bad}: exit ${rc}, expected 2 with an invalid-parameter message\n${err}")
+  endif()
+endforeach()
