@@ -51,11 +51,12 @@
 //   refine_normals=T  research (doc/benchmarks.md, twenty-ninth run): the input's normals then
 //                  replaced by those of APSS at T spacings at each sample's projection
 //   renormal=P     research (twenty-ninth run): P times, the input's normals replaced by the
-//                  NLPSS result normals (defaults) at the samples, before the methods run
+//                  NLPSS result normals (defaults, one pass) at the samples, before the methods run
 //   NLPSS keys (method nlpss): paper=1 (start from paper()) t0 t1 l n hf h alpha
 //                  est=disp|centre orient=grad|st two=H2FACTOR exact=0|1 sum=exact|indexed|clustered
 //                  K tail dim loo=0|1 cell=C (coarse cell in spacings; 0: S_t0 over the samples)
 //                  excl=L diag=1 tf=T (fallback scale in spacings; default automatic)
+//                  passes=P (Parameters::passes)
 //   holdout=K      after every NLPSS run (nlpss, nlbest): a hold-out score for choosing t0
 //                  (research, doc/benchmarks.md ninth run). The operator is built on the
 //                  samples i % K != 3 at the run's absolute t0 and t1, with their normals
@@ -304,7 +305,9 @@ static int run(int argc, char** argv)
     throw CGAL::NLPSS::Invalid_parameter("renormal: P must be an integer in [0, 10]");
   for (int pass = 0; pass < int(renormal); ++pass) {
     const auto t_start = Clock::now();
-    const CGAL::Non_local_point_set_surface_3<K> nl0(std::make_shared<const CGAL::PSS_sample_set_3>(pts, np()));
+    CGAL::NLPSS::Parameters one_pass;
+    one_pass.passes = 1;
+    const CGAL::Non_local_point_set_surface_3<K> nl0(std::make_shared<const CGAL::PSS_sample_set_3>(pts, np()), one_pass);
     CGAL::NLPSS::internal::parallel_for<CGAL::Parallel_tag>(N, [&](std::size_t i) {
       const auto r = nl0.project_sample(i);
       const Vector n(r.normal.x(), r.normal.y(), r.normal.z());
@@ -352,6 +355,10 @@ static int run(int argc, char** argv)
       p[i] = {Point(r.point.x(), r.point.y(), r.point.z()), Vector(r.normal.x(), r.normal.y(), r.normal.z())};
     });
     const double sum = seconds_since(t_built), total = seconds_since(t_start);
+    std::size_t against = 0;  // n^t0 (which orients f) against the input's normal
+    for (std::size_t i = 0; i < N; ++i)
+      against += nl.base_normal(i).dot(CGAL::NLPSS::Vector3(pts[i].second.x(), pts[i].second.y(), pts[i].second.z())) < 0;
+    std::printf("# %s: n^t0 points against the input's normal at %zu samples (%.3g %%)\n", name, against, 100.0 * against / N);
     std::printf("# %s: S_t0 over %zu (cells of %.3g s), t1 %.3g s over %zu of %zu, h %.4g, sample noise %.4g, patch noise %.4g, build %.2fs, sum %.2fs, %.1f projections/s\n", name,
                 nl.coarse_surface().samples().size(), nl.coarse_cell_side() / samples->average_spacing(),
                 nl.t1() / samples->average_spacing(), nl.fine_surface().samples().size(), N, nl.h(), nl.estimated_sample_noise(), nl.estimated_patch_noise(), build, sum, N / total);
@@ -478,6 +485,7 @@ static int run(int argc, char** argv)
     if (kv.count("dim")) prm.index_dimension = int(num("dim", 8));
     if (kv.count("loo")) prm.leave_one_out = num("loo", 1) != 0;
     if (kv.count("excl")) prm.exclusion_radius = Length::spacings(num("excl", 0));
+    if (kv.count("passes")) prm.passes = int(num("passes", 2));
     return prm;
   };
   const bool need_nlpss = methods.count("nlpss") || methods.count("twostep") || methods.count("nlbest");

@@ -229,6 +229,7 @@ int run(const Options& o, Point_set& ps, bool had_normals)
               << (2 * op.patch_resolution() + 1) << " values)\n"
               << "h:                  " << fmt(op.h()) << (o.h ? "" : " (automatic)") << "\n"
               << "alpha:              " << fmt(prm.alpha) << "\n"
+              << "passes:             " << prm.passes << (prm.passes > 1 ? " (each after the first over the previous pass's result normals)" : "") << "\n"
               << "noise estimate:     " << fmt(op.estimated_sample_noise()) << " (" << fmt(op.estimated_sample_noise() / s)
               << " s, " << fmt(100 * op.estimated_sample_noise() / samples->bbox_diagonal()) << "% of the diagonal)\n";
     const CGAL::NLPSS::Scale_selection& sel = op.fallback_scale_selection();
@@ -444,7 +445,7 @@ int main(int argc, char** argv)
     if (o.threads > 0)
       threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(o.threads));
 #endif
-    if (o.local && (o.t1 || o.patch_size || o.patch_resolution || o.h || o.alpha || o.fallback_scale || o.similarity_to))
+    if (o.local && (o.t1 || o.patch_size || o.patch_resolution || o.h || o.alpha || o.fallback_scale || o.passes || o.similarity_to))
       say("--local: t1 and the non-local options are ignored");
 
     Point_set ps;

@@ -45,6 +45,7 @@ struct Options
   std::optional<CGAL::NLPSS::Length> t0, t1, patch_size, h, fallback_scale;
   std::optional<int> patch_resolution;
   std::optional<double> alpha;
+  std::optional<int> passes;
   bool exact = false;
   // The non-local sums (CGAL::NLPSS::Sum): exact, indexed or clustered (the default).
   std::string sum = "clustered";
@@ -116,6 +117,9 @@ inline const char* common_options_help()
 "  --alpha A            weight of the fallback, the local model where no similar patch is\n"
 "                       found (default 1; 0: the non-local mean alone)\n"
 "  --fallback-scale L   scale of the fallback (default: cross-validated, see 'nlpss info')\n"
+"  --passes N           construction passes, in [1, 8]: each after the first over the\n"
+"                       previous pass's result normals (default 1; 2 gains on dense\n"
+"                       noisy scans, at twice the time: see the user manual)\n"
 "  --sum S              how the non-local sums run: clustered (default: a bounded cost\n"
 "                       per sample), indexed or exact (over all samples: O(N^2))\n"
 "  --exact              the same as --sum exact\n"
@@ -236,6 +240,11 @@ inline Options parse(int argc, char** argv)
       if (x < 0) throw Usage_error("--alpha must be non-negative");
       o.alpha = x;
     }
+    else if (a == "--passes") {
+      const long long n = parse_integer(a, next());
+      if (n < 1 || n > 8) throw Usage_error("--passes must be in [1, 8] (got " + std::to_string(n) + ")");
+      o.passes = int(n);
+    }
     else if (a == "--exact") o.exact = flag();
     else if (a == "--sum") {
       o.sum = next();
@@ -321,6 +330,7 @@ inline CGAL::NLPSS::Parameters make_parameters(const Options& o)
   if (o.patch_resolution) p.patch_resolution = *o.patch_resolution;
   if (o.alpha) p.alpha = *o.alpha;
   if (o.fallback_scale) p.fallback_scale = *o.fallback_scale;
+  if (o.passes) p.passes = *o.passes;
   p.exact_sum = o.exact;
   p.sum = o.sum == "exact" ? CGAL::NLPSS::Sum::exact : o.sum == "indexed" ? CGAL::NLPSS::Sum::indexed : CGAL::NLPSS::Sum::clustered;
   if (meshes_f)

@@ -104,10 +104,8 @@ public:
   Non_local_point_set_surface_3(std::shared_ptr<const PSS_sample_set_3> samples,
                                 const NLPSS::Parameters& prm = NLPSS::Parameters(),
                                 const Callback& callback = Callback())
-    : m(std::make_shared<State>(std::move(samples), prm))
-  {
-    m->build(callback);
-  }
+    : m(built(std::move(samples), prm, callback))
+  {}
 
   /// Builds from a range with named parameters `point_map`, `normal_map`, `callback` and
   /// `NLPSS::parameters::reorient_normals()` (see `PSS_sample_set_3`).
@@ -120,10 +118,14 @@ public:
   {}
 
   // ---- access ---------------------------------------------------------------------
-  /// The samples.
-  const PSS_sample_set_3& samples() const { return *m->samples; }
+  /// The samples, as given (their normals too: the passes after the first run over copies,
+  /// see `NLPSS::Parameters::passes`).
+  const PSS_sample_set_3& samples() const { return *m->input; }
   /// The samples, shared.
-  const std::shared_ptr<const PSS_sample_set_3>& sample_set() const { return m->samples; }
+  const std::shared_ptr<const PSS_sample_set_3>& sample_set() const { return m->input; }
+  /// The samples the last pass ran over: the given ones with the previous pass's result
+  /// normals (`samples()` after one pass).
+  const PSS_sample_set_3& last_pass_samples() const { return *m->samples; }
   /// The parameters the operator was built with.
   const NLPSS::Parameters& parameters() const { return m->prm; }
   /// The coarse surface S_t0.
@@ -216,16 +218,17 @@ public:
   }
 
   /// The result at sample i, computed by the construction (equal to `project(point(i))` with
-  /// `Evaluation::exact`). Its normal is that of the surface through the results: the slope of
-  /// a quadratic height field fitted to the results within t1 of it, in the frame of n^t0 (or
-  /// of its blend with the fallback's normal). n^t0 alone ignores the relief that the
-  /// displacements put back.
+  /// `Evaluation::exact`, but for the normal's orientation). Its normal is that of the surface
+  /// through the results: the slope of a quadratic height field fitted to the results within
+  /// t1 of it, in the frame of n^t0 (or of its blend with the fallback's normal; n^t0 alone
+  /// ignores the relief that the displacements put back), oriented like the sample's normal
+  /// (n^t0, which orients f, can point out of the part that S_t0 merges a thin part into).
   NLPSS::PSS_projection project_sample(std::size_t user_index) const
   {
     const std::size_t i = m->internal[user_index];
     NLPSS::PSS_projection r;
     r.point = m->result[i];
-    r.normal = m->result_n[i];
+    r.normal = m->oriented_result_normal(user_index);
     r.flags = m->base_flags[i];
     r.iterations = 1;
     return r;
@@ -313,7 +316,8 @@ private:
   //   result    eq. (10) blended with the fallback: Pi(p_i).
   struct State
   {
-    std::shared_ptr<const PSS_sample_set_3> samples;
+    std::shared_ptr<const PSS_sample_set_3> input;    // the user's samples
+    std::shared_ptr<const PSS_sample_set_3> samples;  // the pass's: the user's positions and masses
     NLPSS::Parameters prm;
     // The samples in a spatial order (`PSS_sample_set_3::spatially_ordered()`), which the
     // models and every per-sample array below use; internal[i] is the position of the user's
@@ -332,6 +336,7 @@ private:
     std::optional<LocalModel> fine_for_noise;  // S_t1 over the cells of its proportion, where fine_over_cells() widened them
     NLPSS::internal::Patch_descriptor<LocalModel> patches;
     NLPSS::Scale_selection fallback_selection;
+    std::optional<NLPSS::Scale_selection> given_selection;  // the previous pass's
     int P = 25;
     std::size_t N = 0;
     double h = 0, inv_h2 = 0, inv_h2_second = 0, sigma_patch = 0, sigma_sample = 0;
@@ -462,6 +467,30 @@ private:
       }
       NLPSS::internal::Fit_context m_context;
     };
+
+    // The result normal at the user's sample i oriented like the sample's normal: n^t0, which
+    // orients the result's, points out of the part that S_t0 merges a thin part into, not out
+    // of the sample's sheet (at t0 = 22 s, 50k samples, against the jet normals: the elephant
+    // at sigma 1 % 9.6 % of the samples, at 0.25 % 0.19 %, the ridged torus at 0.5 % 2.5 %;
+    // a second pass over them unflipped: the elephant at 1 % RMS +7 %).
+    Vector3 oriented_result_normal(std::size_t user_index) const
+    {
+      const Vector3& n = result_n[internal[user_index]];
+      return n.dot(samples->normal(user_index)) < 0 ? Vector3(-n) : n;
+    }
+    // The samples with the result normals (in the order of the samples), for the next pass.
+    std::shared_ptr<const PSS_sample_set_3> with_result_normals() const
+    {
+      std::vector<Vector3> n(N);
+      std::vector<double> mass(N);
+      for (std::size_t i = 0; i < N; ++i) {
+        n[i] = oriented_result_normal(i);
+        mass[i] = samples->mass(i);
+      }
+      if (std::all_of(mass.begin(), mass.end(), [](double x) { return x == 1; }))
+        return std::make_shared<const PSS_sample_set_3>(samples->points(), std::move(n));
+      return std::make_shared<const PSS_sample_set_3>(samples->points(), std::move(n), std::move(mass));
+    }
 
     static std::vector<std::uint32_t> inverse(const std::vector<std::uint32_t>& order)
     {
@@ -607,6 +636,14 @@ private:
     // ones O(N^2 P). Known miss: on noise-free input the clustered sums are 4-8x cheaper than
     // predicted (every patch alike: whole nodes).
     enum Stage { select_stage, coarse_stage, first_sum_stage, final_sum_stage, blend_stage, normal_stage, stage_count };
+    // The selection's predicted share of a pass.
+    double predicted_selection_share() const
+    {
+      const std::vector<double> c = predicted_stage_costs();
+      double total = 0;
+      for (const double x : c) total += x;
+      return total > 0 ? c[select_stage] / total : 0.0;
+    }
     // With `select_share` in (0, 1), the selection's cost is set to that share of the total.
     std::vector<double> predicted_stage_costs(double select_share = 0) const
     {
@@ -623,7 +660,7 @@ private:
       std::vector<double> c(stage_count);
       // select_local_scale() scores a fixed number of queries at scales in spacings: about
       // constant in N but for the normals of all samples (doc/benchmarks.md, twenty-fifth run).
-      c[select_stage] = 1.7e6 + 4 * n;
+      c[select_stage] = given_selection ? 0.0 : 1.7e6 + 4 * n;
       c[coarse_stage] = n * (7 + 0.031 * p * t1 * t1);
       c[first_sum_stage] = prm.two_stage ? sum_cost(14 + 0.56 * p, 5.3e-4) : 0.0;
       c[final_sum_stage] = sum_cost(7 + 0.44 * p, 2.0e-4);
@@ -666,7 +703,8 @@ private:
       const PSS_sample_set_3& S = *work;
       std::vector<double> candidates;  // empty: the selection's own, as for the local models
       if (prm.fallback_scale) candidates.push_back(prm.fallback_scale->resolve(S.average_spacing()));
-      fallback_selection = NLPSS::select_local_scale<ConcurrencyTag>(fine, candidates, fallback_queries, cb);
+      fallback_selection = given_selection ? *given_selection
+                                           : NLPSS::select_local_scale<ConcurrencyTag>(fine, candidates, fallback_queries, cb);
       fallback = fine.at_scale(NLPSS::Length::absolute(fallback_selection.scale));
       fallback.set_projection_tolerance(projection_tolerance * fallback.scale());
     }
@@ -896,6 +934,35 @@ private:
       for (int k = 0; k < P; ++k) out[k] = D[std::size_t(k) * N + i];
     }
   };
+
+  // The passes of the construction (`NLPSS::Parameters::passes`): each after the first over
+  // the given positions with the previous pass's result normals, and with its fallback scale
+  // and noise estimate (`fallback_scale_selection()`): chosen again over the result normals,
+  // on the 29 cases at 50k the RMS differed by -0.6 / +1.1 % (the bunny at 1 %) and the
+  // selection is about a third of a pass there (doc/benchmarks.md, thirtieth run).
+  static std::shared_ptr<State> built(std::shared_ptr<const PSS_sample_set_3> input, const NLPSS::Parameters& prm,
+                                      const Callback& callback)
+  {
+    State::checked(input, prm);
+    std::vector<double> costs(std::size_t(prm.passes), 1.0);  // the passes' shares of the bar
+    std::shared_ptr<const PSS_sample_set_3> over = input;
+    std::optional<NLPSS::Scale_selection> selection;
+    std::shared_ptr<State> s;
+    for (std::size_t k = 0; k < costs.size(); ++k) {
+      if (s) {
+        over = s->with_result_normals();
+        selection = s->fallback_selection;
+        s.reset();  // one pass's state at a time
+      }
+      s = std::make_shared<State>(over, prm);
+      s->given_selection = selection;
+      if (k == 0)
+        for (std::size_t j = 1; j < costs.size(); ++j) costs[j] = 1 - s->predicted_selection_share();
+      s->build(NLPSS::internal::Stage_callbacks(callback, costs)[k]);
+    }
+    s->input = std::move(input);
+    return s;
+  }
 
   std::shared_ptr<State> m;
 };

@@ -110,8 +110,11 @@ Point_set_processing_result displaced_samples(const Surface& s, const Beta& beta
         const PSS_projection r = s.project_sample(i);
         const Vector3& c = s.base_point(i);
         pos[i] = c + b * (r.point - c);  // eq. (10) / eq. (12)
-        const Vector3 n = s.base_normal(i) + b * (r.normal - s.base_normal(i));
-        nor[i] = n.norm() > 1e-12 ? Vector3(n.normalized()) : s.base_normal(i);
+        // The blend in n^t0's orientation, the result in the sample's (see project_sample()).
+        const Vector3& nb = s.base_normal(i);
+        const Vector3 n = nb + b * ((r.normal.dot(nb) < 0 ? Vector3(-r.normal) : r.normal) - nb);
+        nor[i] = n.norm() > 1e-12 ? Vector3(n.normalized()) : nb;
+        if (nor[i].dot(s.samples().normal(i)) < 0) nor[i] = -nor[i];
         const double bound = (std::max)(1.0, std::abs(b)) * s.t0();
         if (!pos[i].allFinite() || !nor[i].allFinite()) state[i] = 2;
         else if (!((pos[i] - s.samples().point(i)).norm() <= bound)) state[i] = 1;

@@ -104,6 +104,8 @@ run(t0_not_a_number 2 REGEX "not a finite number" NO_OUTPUT o.ply ARGS smooth sm
 run(t0_nan 2 REGEX "not a finite number" NO_OUTPUT o.ply ARGS smooth small.ply o.ply --t0 nan)
 run(n_zero 2 REGEX "patch-resolution must be in" NO_OUTPUT o.ply ARGS smooth small.ply o.ply --patch-resolution 0)
 run(alpha_negative 2 REGEX "alpha must be non-negative" NO_OUTPUT o.ply ARGS smooth small.ply o.ply --alpha -1)
+run(passes_zero 2 REGEX "passes must be in \\[1, 8\\]" NO_OUTPUT o.ply ARGS smooth small.ply o.ply --passes 0)
+run(passes_not_integer 2 REGEX "passes" NO_OUTPUT o.ply ARGS smooth small.ply o.ply --passes 1.5)
 run(threads_zero 2 REGEX "threads" NO_OUTPUT o.ply ARGS smooth small.ply o.ply --threads 0)
 run(enhance_without_beta 2 REGEX "needs --beta" NO_OUTPUT o.ply ARGS enhance small.ply o.ply)
 run(percent_out_of_range 2 REGEX "percent must be in" NO_OUTPUT o.ply ARGS outliers small.ply o.ply --percent 150)
@@ -113,7 +115,7 @@ run(out_not_ply 2 REGEX "must be a .ply" NO_OUTPUT o.xyz ARGS smooth small.ply o
 run(out_is_input 2 REGEX "is the input file" ARGS smooth small.ply small.ply --force)
 
 # ---- every subcommand ---------------------------------------------------------------------
-run(info 0 REGEX "samples: +600.*average spacing s.*coarse cells: +([0-9.e-]+ \\([0-9.]+ s, [a-z0-9 ./,]+. S_t0 over [0-9]+ representatives\\)|none \\(S_t0 over the samples\\)).*h: .*noise estimate" ARGS info small.ply)
+run(info 0 REGEX "samples: +600.*average spacing s.*coarse cells: +([0-9.e-]+ \\([0-9.]+ s, [a-z0-9 ./,]+. S_t0 over [0-9]+ representatives\\)|none \\(S_t0 over the samples\\)).*h: .*passes: +1.*noise estimate" ARGS info small.ply)
 run(info_local 0 REGEX "samples: +600" ARGS info small.ply --local --operator rimls)
 run(info_local_scale 0 REGEX "t: +[0-9.e-]+ \\([0-9.]+ s, cross-validated\\).*footprints on the surface at [0-9.]+ s.*t = +[0-9.]+ s: [0-9.e-]+ \\([0-9.e-]+ s\\), self-influence [0-9.e-]+, projection error [0-9.e-]+.*t = +[0-9.]+ s: .*t = +[0-9.]+ s: .*ranked by the projection error" ARGS info small.ply --local)
 run(info_local_given 0 REGEX "t: +[0-9.e-]+ \\(5 s, given\\)" ARGS info small.ply --local --t0 5x)
@@ -128,6 +130,7 @@ run(smooth_ascii_scalars 0 OUTPUT smooth_a.ply ARGS smooth small.ply smooth_a.pl
 run(smooth_t0_only 0 OUTPUT smooth_t0.ply ARGS smooth small.ply smooth_t0.ply --t0 10x --quiet)
 run(smooth_all_nonlocal_options 0 OUTPUT smooth_o.ply
     ARGS smooth small.ply smooth_o.ply --t0 0.5 --t1 2x --patch-size 4x --patch-resolution 1 --h 0.01 --alpha 0.02 --exact --seed 3 --quiet)
+run(smooth_two_passes 0 OUTPUT smooth_p2.ply ARGS smooth small.ply smooth_p2.ply --passes 2 --quiet)
 run(smooth_sum_indexed 0 OUTPUT smooth_i.ply ARGS smooth small.ply smooth_i.ply --sum indexed --quiet)
 run(smooth_sum_exact 0 OUTPUT smooth_e.ply ARGS smooth small.ply smooth_e.ply --sum exact --quiet)
 run(smooth_no_normals 0 REGEX "estimating them" OUTPUT smooth_n.ply ARGS smooth nonormals.ply smooth_n.ply)

@@ -336,25 +336,32 @@ TEST(NLPSS, InvariantUnderSimilarityAndDescriptorsOfRotatedCopyMatch)
   }
   // S_t0 over the samples: the default's cell representatives lie on an axis-aligned grid,
   // which a rotation changes (the result then differs at the level of the grid's effect).
-  Parameters prm;
-  prm.coarse_cell = Length::spacings(0);
-  NLPSS a(samples, prm);
-  NLPSS b(std::make_shared<const CGAL::PSS_sample_set_3>(P, N), prm);
-  EXPECT_NEAR(b.h(), scale * a.h(), 1e-6 * b.h());
-  double desc_err = 0, desc_scale = 0, pos_err = 0;
-  for (std::size_t i = 0; i < samples->size(); i += 13) {
-    const auto da = a.descriptor(i), db = b.descriptor(i);
-    for (std::size_t k = 0; k < da.size(); ++k) {
-      desc_err = (std::max)(desc_err, double(std::abs(scale * da[k] - db[k])));
-      desc_scale = (std::max)(desc_scale, double(std::abs(db[k])));
+  // Two passes with the exact sum: the clustered sum's choices (which clusters it sums whole)
+  // follow the 1e-5 differences of the first pass's result normals, and the second pass's
+  // results then differ by up to 2.4e-3 s (measured), within the sum's approximation error.
+  for (const int passes : {1, 2}) {
+    Parameters prm;
+    prm.coarse_cell = Length::spacings(0);
+    prm.passes = passes;
+    if (passes > 1) prm.sum = CGAL::NLPSS::Sum::exact;
+    NLPSS a(samples, prm);
+    NLPSS b(std::make_shared<const CGAL::PSS_sample_set_3>(P, N), prm);
+    EXPECT_NEAR(b.h(), scale * a.h(), 1e-6 * b.h());
+    double desc_err = 0, desc_scale = 0, pos_err = 0;
+    for (std::size_t i = 0; i < samples->size(); i += 13) {
+      const auto da = a.descriptor(i), db = b.descriptor(i);
+      for (std::size_t k = 0; k < da.size(); ++k) {
+        desc_err = (std::max)(desc_err, double(std::abs(scale * da[k] - db[k])));
+        desc_scale = (std::max)(desc_scale, double(std::abs(db[k])));
+      }
+      const Vector3 pa = a.project_sample(i).point, pb = b.project_sample(i).point;
+      pos_err = (std::max)(pos_err, (scale * (R * pa) + tr - pb).norm() / b.samples().average_spacing());
     }
-    const Vector3 pa = a.project_sample(i).point, pb = b.project_sample(i).point;
-    pos_err = (std::max)(pos_err, (scale * (R * pa) + tr - pb).norm() / b.samples().average_spacing());
+    std::printf("rotated copy, %d pass(es): max descriptor difference %.3g (of max |value| %.3g), max position difference %.3g s\n",
+                passes, desc_err, desc_scale, pos_err);
+    EXPECT_LT(desc_err, 1e-4 * desc_scale);
+    EXPECT_LT(pos_err, 1e-4);
   }
-  std::printf("rotated copy: max descriptor difference %.3g (of max |value| %.3g), max position difference %.3g s\n",
-              desc_err, desc_scale, pos_err);
-  EXPECT_LT(desc_err, 1e-4 * desc_scale);
-  EXPECT_LT(pos_err, 1e-4);
 }
 
 // The construction runs over a spatially ordered copy of the samples: the order of the input
@@ -811,6 +818,10 @@ TEST(NLPSS, RejectsBadParameters)
   EXPECT_THROW(NLPSS(s, p), Invalid_parameter);
   p = Parameters(); p.alpha = -1;
   EXPECT_THROW(NLPSS(s, p), Invalid_parameter);
+  p = Parameters(); p.passes = 0;
+  EXPECT_THROW(NLPSS(s, p), Invalid_parameter);
+  p = Parameters(); p.passes = 9;
+  EXPECT_THROW(NLPSS(s, p), Invalid_parameter);
   p = Parameters(); p.t0 = Length::absolute(std::nan(""));
   EXPECT_THROW(NLPSS(s, p), Invalid_parameter);
   Point_list few(pts.begin(), pts.begin() + 5);
@@ -824,6 +835,10 @@ TEST(NLPSS, CancellationLeavesInputUnchanged)
   EXPECT_FALSE(CGAL::nlpss_smooth_point_set<CGAL::Parallel_tag>(p, Parameters(), np().callback([](double f) { return f < 0.2; })));
   EXPECT_EQ(p, pts);
   EXPECT_FALSE(CGAL::nlpss_smooth_point_set<CGAL::Parallel_tag>(p, Parameters(), np().callback([](double f) { return f < 0.7; })));
+  EXPECT_EQ(p, pts);
+  Parameters two;  // cancelled in the second pass
+  two.passes = 2;
+  EXPECT_FALSE(CGAL::nlpss_smooth_point_set<CGAL::Parallel_tag>(p, two, np().callback([](double f) { return f < 0.8; })));
   EXPECT_EQ(p, pts);
 }
 
@@ -873,6 +888,14 @@ TEST(NLPSS, ProgressIsOneNonDecreasingBar)
   p = pts;
   EXPECT_NE(CGAL::nlpss_remove_outliers<CGAL::Parallel_tag>(p, Parameters(), np().callback(record)), p.end());
   check(f, "remove_outliers");
+  f.clear();
+  p = pts;
+  Parameters two;
+  two.passes = 2;
+  ASSERT_TRUE(CGAL::nlpss_smooth_point_set<CGAL::Parallel_tag>(p, two, np().callback(record)));
+  check(f, "smooth, two passes");
+  // The first pass ends well inside the bar: the second has its own share.
+  EXPECT_TRUE(std::any_of(f.begin(), f.end(), [](double x) { return x > 0.4 && x < 0.7; }));
 }
 
 // Accuracy against ground truth: regression guards on the ratio to the best local APSS.
@@ -939,4 +962,47 @@ TEST(NLPSS, SmoothBlobBoilsDownToLocalModel)
   // over the whole surface), 0.996 x at 7d0c79b (doc/benchmarks.md, twenty-seventh run). This
   // guards that level, with a margin for other compilers.
   EXPECT_LT(nl, 1.03 * apss);
+}
+
+// The passes after the first run over the given positions with the previous pass's result
+// normals (Parameters::passes); the user's samples keep theirs. On the smooth blob at 15k
+// samples two passes measured 0.73 x the RMS of one (on the relief shapes at 10-20k they lose:
+// the user manual, "Passes over the Result Normals").
+TEST(NLPSS, SecondPassOverTheResultNormalsImprovesANoisyShape)
+{
+  const Mesh mesh = make_shape("blob");
+  const Ground_truth gt(mesh);
+  const Point_list pts = sample(mesh, 15000, 0.005 * bbox_diagonal(mesh), 17);
+  const auto samples = make_samples(pts);
+  Parameters two;
+  two.passes = 2;
+  const NLPSS a(samples, Parameters()), b(samples, two);
+  EXPECT_EQ(&b.samples(), samples.get());
+  EXPECT_EQ(&a.last_pass_samples(), samples.get());
+  ASSERT_EQ(b.last_pass_samples().size(), samples->size());
+  for (std::size_t i = 0; i < samples->size(); i += 7) {
+    EXPECT_EQ(b.last_pass_samples().point(i), samples->point(i));
+    EXPECT_LT((b.last_pass_samples().normal(i) - a.project_sample(i).normal).norm(), 1e-12);
+  }
+  EXPECT_EQ(b.fallback_scale_selection().scale, a.fallback_scale_selection().scale);  // kept
+  auto result = [&](const NLPSS& s) {
+    Point_list p = pts;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const auto r = s.project_sample(i);
+      p[i] = {Point(r.point.x(), r.point.y(), r.point.z()), Vector(r.normal.x(), r.normal.y(), r.normal.z())};
+    }
+    return p;
+  };
+  const Point_list ra = result(a), rb = result(b);
+  const double ea = gt.errors(ra).rms, eb = gt.errors(rb).rms, na = mean_normal_error(gt, ra), nb = mean_normal_error(gt, rb);
+  std::printf("blob, sigma 0.5 %%: one pass RMS %.5g, normals %.3f deg; two passes RMS %.5g (%.3f x), normals %.3f deg\n",
+              ea, na, eb, eb / ea, nb);
+  EXPECT_LT(eb, 0.85 * ea);
+  EXPECT_LT(nb, na);
+  // The result normals are oriented like the samples' (here like the truth's outward normals).
+  for (const Point_list* r : {&ra, &rb}) {
+    std::size_t against = 0;
+    for (const auto& p : *r) against += p.second * gt.distance_and_normal(p.first).second < 0;
+    EXPECT_EQ(against, 0u);
+  }
 }

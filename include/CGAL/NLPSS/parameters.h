@@ -178,6 +178,17 @@ struct Parameters
   int tail_samples = 4096;
   /// Indexed sum: the dimension of the PCA projection of the descriptors that the index searches.
   int index_dimension = 8;
+  /// Passes of the construction: each after the first is the construction over the same
+  /// positions with the previous pass's result normals (`project_sample(i).normal`) as the
+  /// samples' normals, the user's samples untouched; the passes after the first keep its
+  /// fallback scale and noise estimate. The input's normals (estimated from the noisy samples:
+  /// 25-27 degrees off at noise 0.5 % of the diagonal) make S_t1, the patches and the
+  /// fallback noisy; the result's are far closer to the truth. Measured (user manual, "Passes
+  /// over the Result Normals"): two passes on the benchmark's 29 cases at 50k samples, RMS to
+  /// the truth -11 % in geometric mean, lower in 26, at 1.8-2.1 x the time; but on the relief
+  /// shapes at 10-20k samples +1.2 to +5.1 % (the smooth blob still -27 %). Default 1: the
+  /// gain does not hold over sparser samplings; 2 for dense noisy scans.
+  int passes = 1;
   /// Evaluation away from the samples (see `Evaluation`; the reconstruction functions default
   /// to `for_meshing()`, which selects `Evaluation::interpolated`).
   Evaluation evaluation = Evaluation::exact;
@@ -235,6 +246,7 @@ struct Parameters
       throw Invalid_parameter("second_stage_h_factor must be finite and positive");
     if (!(alpha >= 0) || !std::isfinite(alpha)) throw Invalid_parameter("alpha must be finite and non-negative");
     if (fallback_scale) fallback_scale->check_positive("the fallback scale");
+    if (passes < 1 || passes > 8) throw Invalid_parameter("passes must be in [1, 8] (got " + std::to_string(passes) + ")");
     if (exclusion_radius && (!(exclusion_radius->value >= 0) || !std::isfinite(exclusion_radius->value)))
       throw Invalid_parameter("exclusion_radius must be finite and >= 0");
   }
